@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per file in tests/cpp, each registered test by test.
+file(GLOB PRIMSERVO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
+foreach(source ${PRIMSERVO_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+  target_link_libraries(${name} PRIVATE primservo_app GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PRIMSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PRIMSERVO_EXECUTABLE="$<TARGET_FILE:primservo>")
+  add_dependencies(${name} primservo)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
