@@ -1,0 +1,52 @@
+#include "Scene.h"
+
+#include <cmath>
+
+namespace primservo {
+namespace {
+
+Vec3 cross(const Vec3 &a, const Vec3 &b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+Vec3 normalized(const Vec3 &a) {
+  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  return {a[0] / n, a[1] / n, a[2] / n};
+}
+
+}  // namespace
+
+std::string primitiveTypeName(const Primitive &primitive) {
+  struct Namer {
+    std::string operator()(const CylinderPrimitive &) const { return "cylinder"; }
+    std::string operator()(const SpherePrimitive &) const { return "sphere"; }
+    std::string operator()(const SquarePrimitive &) const { return "square"; }
+    std::string operator()(const LinePrimitive &) const { return "line"; }
+    std::string operator()(const PointPrimitive &) const { return "point"; }
+    std::string operator()(const EllipsePrimitive &) const { return "ellipse"; }
+  };
+  return std::visit(Namer{}, primitive);
+}
+
+std::array<Vec3, 2> squareEdgeFrame(const SquarePrimitive &square) {
+  const Vec3 n = normalized(square.normal);
+  // Take the object x axis projected in the plane as the first edge direction;
+  // fall back to y when the normal is (nearly) along x.
+  const Vec3 seed = std::fabs(n[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 e2 = normalized(cross(n, seed));
+  const Vec3 e1 = cross(e2, n);
+  return {e1, e2};
+}
+
+std::array<Vec3, 4> squareCorners(const SquarePrimitive &square) {
+  const auto [e1, e2] = squareEdgeFrame(square);
+  const double h = square.side / 2;
+  std::array<Vec3, 4> corners;
+  const double signs[4][2] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 3; ++i)
+      corners[k][i] = square.center[i] + h * (signs[k][0] * e1[i] + signs[k][1] * e2[i]);
+  return corners;
+}
+
+}  // namespace primservo

@@ -1,0 +1,80 @@
+#pragma once
+// The scene of a task file: the geometrical primitives the camera looks at,
+// expressed in the object frame (metres). Immutable once loaded.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace primservo {
+
+using Vec3 = std::array<double, 3>;
+using PixelPoint = std::array<double, 2>;  // (u, v) in pixels
+
+/// How a primitive known only in the image is found in the first frame (`run`).
+/// Empty points means automatic detection.
+struct ImageInit {
+  std::vector<PixelPoint> points;
+  bool automatic() const { return points.empty(); }
+};
+
+/// Finite cylinder: axis through `point` along unit `axis`, segment of `length`
+/// centred on `point`; `closed` draws the two end discs.
+struct CylinderPrimitive {
+  Vec3 axis{0, 1, 0};
+  Vec3 point{0, 0, 0};
+  double radius = 0.04;
+  double length = 0.8;
+  bool closed = true;
+  std::optional<ImageInit> init;
+};
+
+struct SpherePrimitive {
+  Vec3 center{0, 0, 0};
+  double radius = 0.02;
+  std::optional<ImageInit> init;
+};
+
+/// Planar square of side `side`, centred at `center`, with unit `normal`.
+/// Its in-plane edge directions are fixed by `squareEdgeFrame()` (Scene.cpp)
+/// so the renderer and the feature builder agree on where the edges are.
+struct SquarePrimitive {
+  Vec3 center{0, 0, 0};
+  Vec3 normal{0, 0, 1};
+  double side = 0.1;
+};
+
+/// Infinite 3D line (rendered as a thin bar when the scene is drawn), or a
+/// line known only in the image when `geometry` is false.
+struct LinePrimitive {
+  Vec3 point{0, 0, 0};
+  Vec3 direction{1, 0, 0};
+  bool geometry = true;
+  std::optional<ImageInit> init;
+};
+
+struct PointPrimitive {
+  Vec3 position{0, 0, 0};
+};
+
+/// An ellipse known only in the image (`run`): a circle or a blob's contour.
+struct EllipsePrimitive {
+  std::optional<ImageInit> init;
+};
+
+using Primitive = std::variant<CylinderPrimitive, SpherePrimitive, SquarePrimitive, LinePrimitive,
+                               PointPrimitive, EllipsePrimitive>;
+
+/// Type name as written in the task file ("cylinder", "sphere", ...).
+std::string primitiveTypeName(const Primitive &primitive);
+
+/// Two orthonormal in-plane directions (e1, e2) of a square, with e1 x e2 = normal.
+/// The square's corners are center ± side/2 e1 ± side/2 e2.
+std::array<Vec3, 2> squareEdgeFrame(const SquarePrimitive &square);
+
+/// The four corners of a square in the object frame, counter-clockwise about the normal.
+std::array<Vec3, 4> squareCorners(const SquarePrimitive &square);
+
+}  // namespace primservo
