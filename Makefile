@@ -1,0 +1,37 @@
+# The two commands of the README: `make demo` and `make test`. Both run the
+# set-up first (scripts/setup.sh is fast when everything is present).
+BUILD ?= build
+JOBS ?= $(shell nproc)
+VENV := .venv
+PRIMSERVO := $(BUILD)/primservo
+DEMO_OUT ?= out/demo
+
+.PHONY: all setup build test test-cpp test-python demo bench clean
+
+all: build
+
+setup:
+	@bash scripts/setup.sh
+
+build: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).cmake.log 2>&1 || (cat $(BUILD).cmake.log; exit 1)
+	@cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	@$(MAKE) --no-print-directory test-cpp test-python
+
+test-cpp:
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# pytest exits 5 when it collects no test: that is a failure here, not a pass.
+test-python:
+	PRIMSERVO=$(abspath $(PRIMSERVO)) MPLBACKEND=Agg $(VENV)/bin/python -m pytest -q tests/python
+
+demo: build
+	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
+
+bench: build
+	@bash scripts/bench.sh $(PRIMSERVO)
+
+clean:
+	rm -rf $(BUILD) $(BUILD).cmake.log out
