@@ -227,6 +227,10 @@ LinkageAnalysis analyseLinkage(const vpMatrix &L, double relative_threshold) {
     describeRotation(rotation);
   }
   result.name = linkageName(translations, rotations, rotations_meet);
+  for (auto *motions : {&translations, &rotations})
+    for (auto &m : *motions)
+      for (unsigned int i = 0; i < 6; ++i)
+        if (std::fabs(m.twist[i]) < 1e-12) m.twist[i] = 0.0;  // round-off, not motion
   result.free_motions = translations;
   result.free_motions.insert(result.free_motions.end(), rotations.begin(), rotations.end());
   return result;

@@ -1,0 +1,97 @@
+#include "Cli.h"
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <visp3/core/vpException.h>
+
+#include "Commands.h"
+#include "LinkageCommand.h"
+#include "Task.h"
+
+namespace primservo {
+namespace {
+
+/// Runs a subcommand: bad input is one line and exit 2, anything unexpected
+/// one line and exit 1 — never an exception trace.
+template <class Fn> int guarded(Fn &&fn) {
+  try {
+    return fn();
+  } catch (const ConfigError &error) {
+    std::cerr << "primservo: error: " << error.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument &error) {
+    std::cerr << "primservo: error: " << error.what() << "\n";
+    return kExitBadInput;
+  } catch (const vpException &error) {
+    std::cerr << "primservo: ViSP error: " << error.getStringMessage() << "\n";
+    return kExitFailure;
+  } catch (const std::exception &error) {
+    std::cerr << "primservo: error: " << error.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+int runLinkage(const LinkageOptions &options) {
+  const Task task = loadTask(options.task_path);
+  const TaskLinkage linkage = computeTaskLinkage(task);
+  if (options.json) printLinkageJson(linkage, std::cout);
+  else printLinkage(task, linkage, std::cout);
+  return kExitOk;
+}
+
+int runCli(int argc, char **argv) {
+  CLI::App app{
+      "primservo: visual servoing on geometrical primitives (lines, cylinders, spheres),\n"
+      "after Chaumette, Rives and Espiau. Every subcommand reads one task file (YAML).\n"
+      "Exit status: 0 success, 2 bad input, 3 tracking lost, 1 anything else.",
+      "primservo"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "primservo 0.1.0");
+
+  LinkageOptions linkage;
+  auto *linkage_cmd = app.add_subcommand(
+      "linkage", "Rank, kernel basis and virtual-linkage name of the task at its desired features");
+  linkage_cmd->add_option("task", linkage.task_path, "task file (YAML)")->required();
+  linkage_cmd->add_flag("--json", linkage.json, "print one JSON object instead of a table");
+
+  SimulateOptions simulate;
+  auto *simulate_cmd = app.add_subcommand(
+      "simulate", "Closed loop on rendered images: render, track, control, move the camera");
+  simulate_cmd->add_option("task", simulate.task_path, "task file (YAML)")->required();
+  simulate_cmd->add_option("--out", simulate.out_dir, "output folder for log.csv and summary.json")->required();
+  simulate_cmd->add_option("--save-frames", simulate.save_frames,
+                           "save every Nth rendered frame as PNG with the tracked primitives drawn (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  simulate_cmd->add_option("--iterations", simulate.iterations, "override control.iterations")
+      ->check(CLI::PositiveNumber);
+  simulate_cmd->add_flag("--quiet,-q", simulate.quiet, "no progress line");
+
+  RunOptions run;
+  auto *run_cmd = app.add_subcommand(
+      "run", "Open loop on a recorded sequence: track and log the velocity a robot would be sent");
+  run_cmd->add_option("task", run.task_path, "task file (YAML)")->required();
+  run_cmd->add_option("--images", run.images, "image sequence pattern (image.%04d.png) or video file")->required();
+  run_cmd->add_option("--out", run.out_dir, "output folder for log.csv and summary.json")->required();
+  run_cmd->add_option("--first", run.first, "first frame index of the sequence");
+  run_cmd->add_option("--last", run.last, "last frame index of the sequence");
+  run_cmd->add_option("--step", run.step, "frame step")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--save-frames", run.save_frames, "save every Nth frame with the tracked primitives drawn")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--video", run.video, "write the annotated frames as a video (needs OpenCV)");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &error) {
+    const int code = app.exit(error);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (*linkage_cmd) return guarded([&] { return runLinkage(linkage); });
+  if (*simulate_cmd) return guarded([&] { return runSimulate(simulate); });
+  return guarded([&] { return runRecorded(run); });
+}
+
+}  // namespace primservo

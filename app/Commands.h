@@ -1,0 +1,37 @@
+#pragma once
+// The subcommands as functions over parsed options; the tests call these
+// directly, the command line (Cli.cpp) only parses into them.
+
+#include <optional>
+#include <string>
+
+namespace primservo {
+
+struct LinkageOptions {
+  std::string task_path;
+  bool json = false;
+};
+
+struct SimulateOptions {
+  std::string task_path;
+  std::string out_dir;
+  int save_frames = 0;  ///< every Nth frame as PNG with the tracked primitives (0: none)
+  bool quiet = false;
+  std::optional<int> iterations;  ///< overrides control.iterations
+};
+
+struct RunOptions {
+  std::string task_path;
+  std::string images;  ///< printf-style pattern (image.%04d.png) or a video file
+  std::string out_dir;
+  int first = -1, last = -1, step = 1;  ///< frame indices (-1: all)
+  int save_frames = 0;
+  std::string video;  ///< optional annotated video output
+  bool quiet = false;
+};
+
+int runLinkage(const LinkageOptions &options);
+int runSimulate(const SimulateOptions &options);
+int runRecorded(const RunOptions &options);
+
+}  // namespace primservo

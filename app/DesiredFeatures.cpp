@@ -1,0 +1,36 @@
+#include "DesiredFeatures.h"
+
+namespace primservo {
+
+void setDesiredFeatures(const Task &task, FeatureStack &stack) {
+  if (task.desired_features) {
+    const auto &values = *task.desired_features;
+    if (values.size() != stack.size())
+      throw ConfigError(task.source, "desired_features",
+                        "expected " + std::to_string(stack.size()) + " values (" + [&] {
+                          std::string list;
+                          for (const auto &n : stack.names()) list += (list.empty() ? "" : ", ") + n;
+                          return list;
+                        }() + "), got " + std::to_string(values.size()));
+    if (!task.desired_depth)
+      throw ConfigError(task.source, "desired_depth", "missing key (needed with desired_features for L at s_d)");
+    const auto slices = stack.split(values);
+    for (size_t k = 0; k < stack.blocks.size(); ++k) {
+      try {
+        stack.blocks[k]->setDesiredFromImage(slices[k], *task.desired_depth);
+      } catch (const std::exception &error) {
+        throw ConfigError(task.source, "desired_features", error.what());
+      }
+    }
+    return;
+  }
+  for (size_t k = 0; k < stack.blocks.size(); ++k) {
+    try {
+      stack.blocks[k]->setDesiredFromPose(*task.cdMo);
+    } catch (const std::invalid_argument &error) {
+      throw ConfigError(task.source, "scene[" + std::to_string(k) + "]", error.what());
+    }
+  }
+}
+
+}  // namespace primservo

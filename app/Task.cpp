@@ -1,0 +1,388 @@
+#include "Task.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <visp3/core/vpXmlParserCamera.h>
+#include <yaml-cpp/yaml.h>
+
+namespace primservo {
+namespace {
+
+/// Reads typed values out of a YAML map, naming the key path in every error.
+class Reader {
+ public:
+  Reader(const YAML::Node &node, std::string path, const std::string &source)
+      : node_(node), path_(std::move(path)), source_(source) {}
+
+  const std::string &path() const { return path_; }
+  std::string keyPath(const std::string &key) const {
+    if (key.empty()) return path_;
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  [[noreturn]] void fail(const std::string &key, const std::string &message) const {
+    throw ConfigError(source_, keyPath(key), message);
+  }
+
+  bool has(const std::string &key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+
+  /// Rejects keys outside `allowed`, to catch typos.
+  void onlyKeys(const std::set<std::string> &allowed) const {
+    if (!node_.IsMap()) throw ConfigError(source_, path_, "expected a map of keys");
+    for (const auto &entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto &a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(key, "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  template <class T> T get(const std::string &key) const {
+    if (!has(key)) fail(key, "missing key");
+    return as<T>(key);
+  }
+  template <class T> T get(const std::string &key, const T &fallback) const {
+    return has(key) ? as<T>(key) : fallback;
+  }
+  double positive(const std::string &key, double fallback) const {
+    const double value = get<double>(key, fallback);
+    if (!(value > 0) || !std::isfinite(value)) fail(key, "must be positive (got " + std::to_string(value) + ")");
+    return value;
+  }
+  double positive(const std::string &key) const {
+    if (!has(key)) fail(key, "missing key");
+    return positive(key, 0.0);
+  }
+  std::vector<double> vector(const std::string &key, size_t size) const {
+    const auto v = get<std::vector<double>>(key);
+    if (v.size() != size)
+      fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    return v;
+  }
+  Vec3 unitVector(const std::string &key) const {
+    const auto v = vector(key, 3);
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (n < 1e-12) fail(key, "must be a non-zero vector");
+    return {v[0] / n, v[1] / n, v[2] / n};
+  }
+  Vec3 point(const std::string &key) const {
+    const auto v = vector(key, 3);
+    return {v[0], v[1], v[2]};
+  }
+  Reader child(const std::string &key) const { return Reader(node_[key], keyPath(key), source_); }
+  const YAML::Node &node() const { return node_; }
+
+ private:
+  template <class T> T as(const std::string &key) const {
+    try {
+      return node_[key].as<T>();
+    } catch (const YAML::Exception &) {
+      fail(key, std::string("wrong type (expected ") + typeName<T>() + ")");
+    }
+  }
+  template <class T> static const char *typeName() {
+    if constexpr (std::is_same_v<T, double>) return "a number";
+    else if constexpr (std::is_same_v<T, int>) return "an integer";
+    else if constexpr (std::is_same_v<T, bool>) return "true or false";
+    else if constexpr (std::is_same_v<T, std::string>) return "a string";
+    else return "a list of numbers";
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string &source_;
+};
+
+constexpr double kDegree = M_PI / 180.0;
+
+std::optional<ImageInit> readInit(const Reader &r, size_t min_points, const std::string &what) {
+  if (!r.has("init")) return std::nullopt;
+  const YAML::Node init = r.node()["init"];
+  if (init.IsScalar()) {
+    if (init.as<std::string>() != "auto") r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
+    return ImageInit{};
+  }
+  ImageInit result;
+  try {
+    for (const auto &p : init.as<std::vector<std::vector<double>>>()) {
+      if (p.size() != 2) r.fail("init", "each point must be [u, v] in pixels");
+      result.points.push_back({p[0], p[1]});
+    }
+  } catch (const YAML::Exception &) {
+    r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
+  }
+  if (result.points.size() < min_points)
+    r.fail("init", what + " needs at least " + std::to_string(min_points) + " points, got " +
+                       std::to_string(result.points.size()));
+  return result;
+}
+
+Primitive readPrimitive(const Reader &r) {
+  if (!r.node().IsMap()) r.fail("", "expected a map with a 'type' key");
+  const std::string type = r.get<std::string>("type");
+  if (type == "cylinder") {
+    r.onlyKeys({"type", "axis", "point", "radius", "length", "closed", "init"});
+    CylinderPrimitive c;
+    c.axis = r.unitVector("axis");
+    c.point = r.point("point");
+    c.radius = r.positive("radius");
+    c.length = r.positive("length", 0.8);
+    c.closed = r.get<bool>("closed", true);
+    c.init = readInit(r, 4, "a cylinder (two points on each limb)");
+    if (c.init && !c.init->automatic() && c.init->points.size() != 4)
+      r.fail("init", "a cylinder takes four points: two on each limb");
+    return c;
+  }
+  if (type == "sphere") {
+    r.onlyKeys({"type", "center", "radius", "init"});
+    SpherePrimitive s;
+    s.center = r.point("center");
+    s.radius = r.positive("radius");
+    s.init = readInit(r, 5, "an ellipse");
+    return s;
+  }
+  if (type == "square") {
+    r.onlyKeys({"type", "center", "normal", "side"});
+    SquarePrimitive s;
+    s.center = r.point("center");
+    s.normal = r.unitVector("normal");
+    s.side = r.positive("side");
+    return s;
+  }
+  if (type == "line") {
+    r.onlyKeys({"type", "point", "direction", "init"});
+    LinePrimitive l;
+    l.geometry = r.has("point") || r.has("direction");
+    if (l.geometry) {
+      l.point = r.point("point");
+      l.direction = r.unitVector("direction");
+    }
+    l.init = readInit(r, 2, "a line");
+    if (l.init && !l.init->automatic() && l.init->points.size() != 2)
+      r.fail("init", "a line takes two points [[u1, v1], [u2, v2]]");
+    return l;
+  }
+  if (type == "point") {
+    r.onlyKeys({"type", "position"});
+    return PointPrimitive{r.point("position")};
+  }
+  if (type == "ellipse") {
+    r.onlyKeys({"type", "init"});
+    return EllipsePrimitive{readInit(r, 5, "an ellipse")};
+  }
+  r.fail("type", "unknown primitive '" + type + "' (expected cylinder, sphere, square, line, point or ellipse)");
+}
+
+CameraSpec readCamera(const Reader &r, const std::string &base_dir) {
+  CameraSpec spec;
+  if (r.has("xml")) {
+    r.onlyKeys({"xml", "name", "width", "height"});
+    std::filesystem::path file = r.get<std::string>("xml");
+    if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+    if (!std::filesystem::exists(file)) r.fail("xml", "no such file: " + file.string());
+    spec.width = static_cast<unsigned>(r.positive("width", 640));
+    spec.height = static_cast<unsigned>(r.positive("height", 480));
+    const std::string name = r.get<std::string>("name", std::string("Camera"));
+    vpXmlParserCamera parser;
+    // Distortion is used when the file has it; ViSP picks the model we ask for.
+    for (auto model : {vpCameraParameters::perspectiveProjWithDistortion,
+                       vpCameraParameters::perspectiveProjWithoutDistortion}) {
+      if (parser.parse(spec.cam, file.string(), name, model, spec.width, spec.height) ==
+          vpXmlParserCamera::SEQUENCE_OK) {
+        spec.distorted = model == vpCameraParameters::perspectiveProjWithDistortion &&
+                         (spec.cam.get_kud() != 0 || spec.cam.get_kdu() != 0);
+        return spec;
+      }
+    }
+    r.fail("name", "camera '" + name + "' of size " + std::to_string(spec.width) + "x" +
+                       std::to_string(spec.height) + " not found in " + file.string());
+  }
+  r.onlyKeys({"px", "py", "u0", "v0", "kud", "kdu", "width", "height"});
+  const double px = r.positive("px"), py = r.positive("py");
+  const double u0 = r.get<double>("u0"), v0 = r.get<double>("v0");
+  spec.width = static_cast<unsigned>(r.positive("width", 640));
+  spec.height = static_cast<unsigned>(r.positive("height", 480));
+  if (r.has("kud") || r.has("kdu")) {
+    spec.cam.initPersProjWithDistortion(px, py, u0, v0, r.get<double>("kud", 0.0), r.get<double>("kdu", 0.0));
+    spec.distorted = true;
+  } else {
+    spec.cam.initPersProjWithoutDistortion(px, py, u0, v0);
+  }
+  return spec;
+}
+
+vpHomogeneousMatrix readPose(const Reader &r, const std::string &key) {
+  return poseFromVector(r.vector(key, 6));
+}
+
+ControlSpec readControl(const Reader &r) {
+  ControlSpec c;
+  if (!r.node().IsDefined()) return c;
+  r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W"});
+  c.lambda = r.positive("lambda", c.lambda);
+  const std::string interaction = r.get<std::string>("interaction", "desired");
+  if (interaction == "desired") c.interaction = InteractionMode::Desired;
+  else if (interaction == "current") c.interaction = InteractionMode::Current;
+  else if (interaction == "mean") c.interaction = InteractionMode::Mean;
+  else r.fail("interaction", "expected desired, current or mean (got '" + interaction + "')");
+  c.dt = r.positive("dt", c.dt);
+  c.iterations = r.get<int>("iterations", c.iterations);
+  if (c.iterations <= 0) r.fail("iterations", "must be a positive integer");
+  c.convergence_threshold = r.positive("convergence_threshold", c.convergence_threshold);
+  if (r.has("W")) {
+    const auto rows = r.get<std::vector<std::vector<double>>>("W");
+    if (rows.empty()) r.fail("W", "expected a list of rows of 6 numbers");
+    vpMatrix W(static_cast<unsigned>(rows.size()), 6);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].size() != 6) r.fail("W", "row " + std::to_string(i) + " must have 6 numbers");
+      for (unsigned j = 0; j < 6; ++j) W[i][j] = rows[i][j];
+    }
+    c.W = W;
+  }
+  return c;
+}
+
+std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string &source) {
+  std::vector<TrajectorySegment> segments;
+  if (!r.node().IsDefined() || r.node().IsNull()) return segments;
+  if (!r.node().IsSequence()) r.fail("", "expected a list of {axis, velocity, from, to}");
+  for (size_t k = 0; k < r.node().size(); ++k) {
+    Reader s(r.node()[k], "secondary[" + std::to_string(k) + "]", source);
+    s.onlyKeys({"axis", "velocity", "from", "to"});
+    TrajectorySegment segment;
+    const std::string axis = s.get<std::string>("axis");
+    segment.axis = cameraAxisIndex(axis);
+    if (segment.axis < 0) s.fail("axis", "expected vx, vy, vz, wx, wy or wz (got '" + axis + "')");
+    segment.velocity = s.get<double>("velocity");
+    segment.from = s.get<int>("from");
+    segment.to = s.get<int>("to");
+    if (segment.from < 0 || segment.to <= segment.from) s.fail("to", "expected 0 <= from < to");
+    segments.push_back(segment);
+  }
+  return segments;
+}
+
+TrackerSpec readTracker(const Reader &r) {
+  TrackerSpec t;
+  if (!r.node().IsDefined()) return t;
+  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step"});
+  t.range = static_cast<int>(r.positive("range", t.range));
+  t.threshold = r.positive("threshold", t.threshold);
+  t.sample_step = static_cast<int>(r.positive("sample_step", t.sample_step));
+  t.mask_size = static_cast<int>(r.positive("mask_size", t.mask_size));
+  t.ellipse_sample_step = static_cast<int>(r.positive("ellipse_sample_step", t.ellipse_sample_step));
+  return t;
+}
+
+RenderSpec readRender(const Reader &r, const std::string &base_dir) {
+  RenderSpec spec;
+  if (!r.node().IsDefined()) return spec;
+  r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera"});
+  auto &s = spec.settings;
+  s.noise_sigma = r.get<double>("noise_sigma", s.noise_sigma);
+  if (s.noise_sigma < 0) r.fail("noise_sigma", "must be >= 0");
+  s.blur_sigma = r.get<double>("blur_sigma", s.blur_sigma);
+  if (s.blur_sigma < 0) r.fail("blur_sigma", "must be >= 0");
+  s.seed = static_cast<unsigned>(r.get<int>("seed", static_cast<int>(s.seed)));
+  s.background = r.get<double>("background", s.background);
+  s.textured_background = r.get<bool>("textured_background", s.textured_background);
+  s.light_gradient = r.get<double>("light_gradient", s.light_gradient);
+  if (r.has("camera")) spec.camera = readCamera(r.child("camera"), base_dir);
+  return spec;
+}
+
+double distanceToLine(const vpColVector &p, const Vec3 &point, const Vec3 &axis) {
+  vpColVector d(3);
+  for (int i = 0; i < 3; ++i) d[i] = p[i] - point[i];
+  double along = 0;
+  for (int i = 0; i < 3; ++i) along += d[i] * axis[i];
+  for (int i = 0; i < 3; ++i) d[i] -= along * axis[i];
+  return d.frobeniusNorm();
+}
+
+/// The camera must see every solid from outside, and in front of it.
+void checkCameraOutsideSolids(const Task &task, const vpHomogeneousMatrix &cMo, const std::string &key) {
+  const vpHomogeneousMatrix oMc = cMo.inverse();
+  const vpColVector camera_in_object = oMc.getTranslationVector();
+  for (size_t k = 0; k < task.scene.size(); ++k) {
+    const std::string where = "scene[" + std::to_string(k) + "]";
+    if (const auto *c = std::get_if<CylinderPrimitive>(&task.scene[k])) {
+      if (distanceToLine(camera_in_object, c->point, c->axis) <= c->radius * 1.0001)
+        throw ConfigError(task.source, key, "the camera is inside the cylinder " + where);
+    } else if (const auto *s = std::get_if<SpherePrimitive>(&task.scene[k])) {
+      vpColVector d(3);
+      for (int i = 0; i < 3; ++i) d[i] = camera_in_object[i] - s->center[i];
+      if (d.frobeniusNorm() <= s->radius * 1.0001)
+        throw ConfigError(task.source, key, "the camera is inside the sphere " + where);
+      vpColVector center(4, 1.0);
+      for (int i = 0; i < 3; ++i) center[i] = s->center[i];
+      if ((cMo * center)[2] <= 0) throw ConfigError(task.source, key, "the sphere " + where + " is behind the camera");
+    }
+  }
+}
+
+}  // namespace
+
+vpHomogeneousMatrix poseFromVector(const std::vector<double> &p) {
+  return vpHomogeneousMatrix(vpTranslationVector(p[0], p[1], p[2]),
+                             vpThetaUVector(p[3] * kDegree, p[4] * kDegree, p[5] * kDegree));
+}
+
+Task parseTask(const std::string &yaml_text, const std::string &source, const std::string &base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception &error) {
+    throw ConfigError(source, "", std::string("not valid YAML: ") + error.what());
+  }
+  Task task;
+  task.source = source;
+  if (!root.IsMap()) throw ConfigError(source, "", "expected a map of keys at the top level");
+  Reader r(root, "", task.source);
+  r.onlyKeys({"name", "camera", "scene", "pose", "control", "secondary", "tracker", "render",
+              "desired_features", "desired_depth"});
+  task.name = r.get<std::string>("name", std::filesystem::path(source).stem().string());
+  if (!r.has("camera")) r.fail("camera", "missing key");
+  task.camera = readCamera(r.child("camera"), base_dir);
+
+  if (!r.has("scene")) r.fail("scene", "missing key");
+  const YAML::Node scene = root["scene"];
+  if (!scene.IsSequence() || scene.size() == 0) r.fail("scene", "expected a non-empty list of primitives");
+  for (size_t k = 0; k < scene.size(); ++k) {
+    task.scene.push_back(readPrimitive(Reader(scene[k], "scene[" + std::to_string(k) + "]", task.source)));
+  }
+
+  if (r.has("pose")) {
+    const Reader pose = r.child("pose");
+    pose.onlyKeys({"desired", "initial"});
+    if (pose.has("desired")) task.cdMo = readPose(pose, "desired");
+    if (pose.has("initial")) task.cMo = readPose(pose, "initial");
+  }
+  task.control = readControl(r.child("control"));
+  task.secondary = readSecondary(r.child("secondary"), task.source);
+  task.tracker = readTracker(r.child("tracker"));
+  task.render = readRender(r.child("render"), base_dir);
+  if (r.has("desired_features")) task.desired_features = r.get<std::vector<double>>("desired_features");
+  if (r.has("desired_depth")) task.desired_depth = r.positive("desired_depth");
+  if (!task.cdMo && !task.desired_features)
+    r.fail("pose.desired", "missing key (give pose.desired or desired_features)");
+
+  if (task.cdMo) checkCameraOutsideSolids(task, *task.cdMo, "pose.desired");
+  if (task.cMo) checkCameraOutsideSolids(task, *task.cMo, "pose.initial");
+  return task;
+}
+
+Task loadTask(const std::string &path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError(path, "", "cannot read the task file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return parseTask(text.str(), path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace primservo

@@ -1,0 +1,85 @@
+#pragma once
+// A task file, loaded: the immutable model of one servoing task (scene,
+// camera, poses, control, secondary schedule, tracker and render settings).
+// The loop's per-iteration state lives elsewhere (Pinocchio's model/data split).
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMatrix.h>
+
+#include "Renderer.h"
+#include "Scene.h"
+#include "visp_ext/TaskFunction.h"
+#include "visp_ext/TrajectoryTracking.h"
+
+namespace primservo {
+
+/// A bad task file: `key` is the path of the offending entry ("scene[0].radius").
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string &source, const std::string &key, const std::string &message)
+      : std::runtime_error(source + ": " + (key.empty() ? "" : key + ": ") + message), key_(key) {}
+  const std::string &key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+struct CameraSpec {
+  vpCameraParameters cam;  ///< with distortion when the file gives kud/kdu
+  unsigned width = 640;
+  unsigned height = 480;
+  bool distorted = false;
+};
+
+struct ControlSpec {
+  double lambda = 0.5;
+  InteractionMode interaction = InteractionMode::Desired;
+  double dt = 0.04;  ///< s, the paper's 25 Hz
+  int iterations = 300;
+  double convergence_threshold = 1e-3;  ///< ‖s − s_d‖ under which the task has converged
+  std::optional<vpMatrix> W;            ///< user W (eq. 10); default W = L
+};
+
+struct TrackerSpec {
+  int range = 10;              ///< search range along the normal, pixels
+  double threshold = 15000;    ///< likelihood threshold of a site
+  int sample_step = 5;         ///< pixels between sites (lines); ellipses: degrees
+  int mask_size = 5;           ///< convolution mask size
+  int ellipse_sample_step = 3; ///< degrees between ellipse sites (3.5.0: an angle)
+};
+
+struct RenderSpec {
+  RenderSettings settings;
+  std::optional<CameraSpec> camera;  ///< the renderer's camera when it differs from the controller's
+};
+
+struct Task {
+  std::string name;
+  std::string source;  ///< path of the task file, for messages
+  CameraSpec camera;
+  std::vector<Primitive> scene;
+  std::optional<vpHomogeneousMatrix> cdMo;  ///< pose.desired
+  std::optional<vpHomogeneousMatrix> cMo;   ///< pose.initial (simulate)
+  ControlSpec control;
+  std::vector<TrajectorySegment> secondary;
+  TrackerSpec tracker;
+  RenderSpec render;
+  std::optional<std::vector<double>> desired_features;  ///< s_d given in the image
+  std::optional<double> desired_depth;                  ///< depth for L at s_d then
+};
+
+/// Loads and validates a task file. Throws ConfigError naming the key.
+Task loadTask(const std::string &path);
+/// The same from YAML text (tests); `base_dir` resolves relative file names.
+Task parseTask(const std::string &yaml_text, const std::string &source, const std::string &base_dir);
+
+/// Pose vector [tx, ty, tz, θux, θuy, θuz] (m, degrees) → homogeneous matrix.
+vpHomogeneousMatrix poseFromVector(const std::vector<double> &pose_m_deg);
+
+}  // namespace primservo
