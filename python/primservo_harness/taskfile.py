@@ -193,7 +193,7 @@ def _plain(obj):
 
 def write_task(raw, path):
     """Write a task dict as YAML (numpy values made plain)."""
-    Path(path).write_text(yaml.safe_dump(_plain(copy.deepcopy(raw)), sort_keys=False))
+    Path(path).write_text(yaml.safe_dump(_plain(copy.deepcopy(raw)), sort_keys=False, default_flow_style=None))
     return Path(path)
 
 

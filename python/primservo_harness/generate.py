@@ -1,0 +1,182 @@
+"""``generate SPEC.yaml --out DIR``: a synthetic image sequence with exact ground truth.
+
+SPEC keys::
+
+    task: ../data/tasks/cylinder.yaml   # a task file (relative to SPEC), or inline
+                                         # `camera:`, `scene:`, `pose:`... keys
+    trajectory: {...}                    # see primservo_harness.trajectory
+    render: {noise_sigma: 2, blur_sigma: 0.6, light_gradient: 40, background: 60,
+             albedo: 200, seed: 1, occluder: {rect: [u0, v0, u1, v1], grey: 30, frames: [a, b]}}
+    desired: [0, 0, 1, 0, 0, 0]          # desired pose of the written task (default: the task's)
+
+Writes ``image.%04d.png`` (frame 0 first), ``ground_truth.csv`` (``frame``, cMo pose
+``cMo_tx..cMo_rz``, camera pose in the object frame ``cam_tx..cam_rz`` — θu in radians —
+and the exact features under their task names, lines aligned frame to frame starting from
+s_d), and ``task.yaml``: the task with ``pose.initial`` = frame 0, ``pose.desired``, and
+``init`` pixel points per primitive from frame 0's ground truth (cylinder: 2 points on each
+limb, [l1a, l1b, l2a, l2b]; sphere: 8 contour points; line: 2 points; square: the 4 corners;
+point: its pixel), so that ``primservo run task.yaml --images DIR/image.%04d.png`` accepts it.
+"""
+from __future__ import annotations
+
+import copy
+import csv
+import os
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import cv2
+import numpy as np
+import yaml
+
+from . import taskfile as tf
+from .oracle import features as F
+from .oracle import scene as S
+from .oracle import se3
+from .render import RenderSettings, render
+from .trajectory import build_trajectory
+
+
+def load_spec(path):
+    path = Path(path)
+    try:
+        spec = yaml.safe_load(path.read_text())
+    except FileNotFoundError as exc:
+        raise tf.TaskError(f"{path}: no such spec file") from exc
+    if not isinstance(spec, dict):
+        raise tf.TaskError(f"{path}: not a YAML mapping")
+    if "task" in spec:
+        tpath = Path(spec["task"])
+        if not tpath.is_absolute():
+            tpath = path.parent / tpath
+        raw = yaml.safe_load(tf.load_task(tpath).path.read_text())
+    else:
+        raw = {k: v for k, v in spec.items() if k not in ("trajectory", "desired", "render")}
+    raw = copy.deepcopy(raw)
+    if "render" in spec:
+        raw["render"] = {**(raw.get("render") or {}), **spec["render"]}
+    if "desired" in spec:
+        raw.setdefault("pose", {})["desired"] = spec["desired"]
+    return spec, raw
+
+
+def ground_truth(task, poses):
+    """(names, (N, n) exact features) along the trajectory, line branches continuous from s_d."""
+    ref = S.scene_features(task.scene, task.desired) if task.desired is not None else None
+    rows = []
+    for cMo in poses:
+        s = S.scene_features(task.scene, cMo, reference=ref)
+        rows.append(s)
+        ref = s
+    return task.feature_names(), np.array(rows)
+
+
+def init_points(prim, cMo, cam):
+    """Pixel points [[u, v], ...] that initialise a tracker on this primitive in a frame."""
+    W, H = cam.width, cam.height
+
+    def visible_pair(p0, d, half):
+        ts = np.linspace(-half, half, 201)
+        pts = p0[None] + ts[:, None] * d[None]
+        pts = pts[pts[:, 2] > 1e-3]
+        u, v = cam.to_pixels(pts[:, 0] / pts[:, 2], pts[:, 1] / pts[:, 2])
+        ok = (u > 15) & (u < W - 16) & (v > 15) & (v < H - 16)
+        if ok.sum() < 2:
+            raise ValueError("primitive not visible in the first frame")
+        u, v = u[ok], v[ok]
+        i, j = int(0.2 * (len(u) - 1)), int(0.8 * (len(u) - 1))
+        return [[float(u[i]), float(v[i])], [float(u[j]), float(v[j])]]
+
+    t = prim["type"]
+    if t == "cylinder":
+        P = se3.transform_point(cMo, prim["point"])
+        d = se3.transform_direction(cMo, prim["axis"])
+        s = F.cylinder_features(P, d, prim["radius"])
+        pts = []
+        for rho, theta in ((s[0], s[1]), (s[2], s[3])):
+            n = np.array([np.cos(theta), np.sin(theta), -rho])
+            n /= np.linalg.norm(n)
+            pts += visible_pair(P - (n @ P) * n, d, 0.45 * float(prim.get("length", 0.8)))
+        return pts
+    if t == "sphere":
+        (xc, yc), mu = F.sphere_moments(se3.transform_point(cMo, prim["center"]), prim["radius"])
+        Sig = np.array([[mu[0], mu[1]], [mu[1], mu[2]]])
+        w, V = np.linalg.eigh(Sig)
+        root = V @ np.diag(np.sqrt(w)) @ V.T
+        a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+        xy = np.array([xc, yc])[:, None] + root @ np.vstack([np.cos(a), np.sin(a)])
+        u, v = cam.to_pixels(xy[0], xy[1])
+        return [[float(x), float(y)] for x, y in zip(u, v)]
+    if t == "line":
+        return visible_pair(se3.transform_point(cMo, prim["point"]), se3.transform_direction(cMo, prim["direction"]), 2.0)
+    if t == "square":
+        c = se3.transform_point(cMo, F.square_corners(prim["center"], prim["normal"], prim["side"]))
+        u, v = cam.to_pixels(c[:, 0] / c[:, 2], c[:, 1] / c[:, 2])
+        return [[float(x), float(y)] for x, y in zip(u, v)]
+    if t == "point":
+        p = se3.transform_point(cMo, prim["position"])
+        u, v = cam.to_pixels(p[0] / p[2], p[1] / p[2])
+        return [[float(u), float(v)]]
+    return None
+
+
+def _render_chunk(args):
+    scene, poses, cam, settings, frames, pattern = args
+    for k, cMo in zip(frames, poses):
+        cv2.imwrite(pattern % k, render(scene, cMo, cam, settings, k), [cv2.IMWRITE_PNG_COMPRESSION, 1])
+    return len(frames)
+
+
+def render_sequence(scene, poses, cam, settings, out_dir, workers=None):
+    """Render every pose to out_dir/image.%04d.png, in parallel over frames."""
+    out_dir = Path(out_dir)
+    pattern = str(out_dir / "image.%04d.png")
+    workers = workers or os.cpu_count() or 1
+    n = len(poses)
+    chunks = [list(range(i, n, workers)) for i in range(workers)]
+    jobs = [(scene, [poses[k] for k in c], cam, settings, c, pattern) for c in chunks if c]
+    if workers == 1 or n < 8:
+        for j in jobs:
+            _render_chunk(j)
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            list(ex.map(_render_chunk, jobs))
+    return pattern
+
+
+def generate(spec_path, out_dir, workers=None, frames=None):
+    """Run a spec; returns dict(out, frames, task, ground_truth, pattern)."""
+    spec, raw = load_spec(spec_path)
+    task = tf.task_from_dict(raw, spec_path)
+    poses = build_trajectory(spec.get("trajectory"), task.initial)
+    if frames is not None:
+        poses = poses[:frames]
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    settings = RenderSettings.from_dict(raw.get("render"))
+    cam = task.render_camera
+    pattern = render_sequence(task.scene, poses, cam, settings, out, workers)
+
+    names, gt = ground_truth(task, poses)
+    with open(out / "ground_truth.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        pose_cols = [f"cMo_{c}" for c in ("tx", "ty", "tz", "rx", "ry", "rz")]
+        cam_cols = [f"cam_{c}" for c in ("tx", "ty", "tz", "rx", "ry", "rz")]
+        w.writerow(["frame"] + pose_cols + cam_cols + names)
+        for k, (cMo, s) in enumerate(zip(poses, gt)):
+            w.writerow([k] + [f"{x:.12g}" for x in np.concatenate(
+                [se3.matrix_to_pose(cMo), se3.matrix_to_pose(se3.inverse(cMo)), s])])
+
+    out_task = copy.deepcopy(raw)
+    out_task["name"] = f"{task.name}-generated"
+    out_task.setdefault("pose", {})["initial"] = tf.pose_to_file(poses[0])
+    if task.desired is None:
+        out_task["pose"]["desired"] = tf.pose_to_file(poses[-1])
+    for prim_raw, prim in zip(out_task["scene"], task.scene):
+        pts = init_points(prim, poses[0], task.camera)
+        if pts is not None:
+            prim_raw["init"] = pts
+    out_task.setdefault("control", {})["iterations"] = len(poses)
+    tf.write_task(out_task, out / "task.yaml")
+    return {"out": out, "frames": len(poses), "task": out / "task.yaml",
+            "ground_truth": out / "ground_truth.csv", "pattern": pattern}
