@@ -20,12 +20,17 @@
 #include <string>
 #include <tuple>
 
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpCircle.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpCylinder.h>
 #include <visp3/core/vpLine.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/core/vpSphere.h>
+#include <visp3/me/vpMe.h>
+#include <visp3/me/vpMeEllipse.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureEllipse.h>
 #include <visp3/visual_features/vpFeatureLine.h>
@@ -517,6 +522,61 @@ TEST(SphereFeature, WorksInsideVpServo)
   const vpColVector expected = -0.5 * s.interaction().pseudoInverse() * (s.get_s() - s_d.get_s());
   for (unsigned int i = 0; i < 6; i++)
     EXPECT_NEAR(v[i], expected[i], 1e-12);
+}
+
+// A rendered sphere tracked by vpMeEllipse: pixel centre and moments converted to
+// normalised ones (px != py and an ellipse elongated along u catch a swapped conversion).
+TEST(SphereFeature, FromTrackedEllipseMatchesTheGeometry)
+{
+  const vpCameraParameters cam(500, 400, 320, 240);
+  vpSphere sphere(0, 0, 0, 0.05);
+  sphere.track(pose(0.4, 0.05, 0.8, 0, 0, 0));
+  primservo::SphereFeature truth;
+  truth.buildFrom(sphere);
+  ASSERT_GT(truth.get_n20(), 1.15 * truth.get_n02()); // visibly elongated along x
+
+  // render: dark disc on a bright background
+  const double det = truth.get_n20() * truth.get_n02() - truth.get_n11() * truth.get_n11();
+  const double q11 = truth.get_n02() / (4 * det), q12 = -truth.get_n11() / (4 * det), q22 = truth.get_n20() / (4 * det);
+  vpImage<unsigned char> I(480, 640, 200);
+  for (unsigned int v = 0; v < I.getHeight(); v++)
+    for (unsigned int u = 0; u < I.getWidth(); u++) {
+      const double dx = (u - cam.get_u0()) / cam.get_px() - truth.getXc();
+      const double dy = (v - cam.get_v0()) / cam.get_py() - truth.getYc();
+      if (q11 * dx * dx + 2 * q12 * dx * dy + q22 * dy * dy <= 1.0)
+        I[v][u] = 50;
+    }
+  // initial points on the contour: c + chol(4 Sigma) (cos t, sin t)
+  const double l11 = std::sqrt(4 * truth.get_n20()), l21 = 4 * truth.get_n11() / l11;
+  const double l22 = std::sqrt(4 * truth.get_n02() - l21 * l21);
+  std::vector<vpImagePoint> contour;
+  for (int k = 0; k < 8; k++) {
+    const double t = 2 * M_PI * k / 8;
+    const double x = truth.getXc() + l11 * std::cos(t), y = truth.getYc() + l21 * std::cos(t) + l22 * std::sin(t);
+    contour.push_back(vpImagePoint(cam.get_v0() + cam.get_py() * y, cam.get_u0() + cam.get_px() * x));
+  }
+  vpMe me;
+  me.setRange(10);
+  me.setThreshold(10000);
+  me.setSampleStep(3); // degrees in 3.5.0
+  me.setMaskSize(5);
+  vpMeEllipse ellipse;
+  ellipse.setMe(&me);
+  ellipse.initTracking(I, contour);
+  ellipse.track(I);
+
+  primservo::SphereFeature tracked;
+  tracked.buildFrom(cam, ellipse);
+  // within about a pixel on the centre, a few percent on the moments
+  EXPECT_NEAR(tracked.getXc(), truth.getXc(), 1.0 / cam.get_px());
+  EXPECT_NEAR(tracked.getYc(), truth.getYc(), 1.0 / cam.get_py());
+  EXPECT_NEAR(tracked.get_n20(), truth.get_n20(), 0.03 * truth.get_n20());
+  EXPECT_NEAR(tracked.get_n02(), truth.get_n02(), 0.03 * truth.get_n02());
+  EXPECT_NEAR(tracked.get_n11(), truth.get_n11(), 0.03 * truth.get_n20());
+  EXPECT_NEAR(tracked.getMu(), truth.getMu(), 0.03 * truth.getMu());
+  // and its depth from the known radius is close to the true one
+  primservo::setDepthFromRadius(tracked, 0.05);
+  EXPECT_NEAR(tracked.getC(), truth.getC(), 0.05 * truth.getC());
 }
 
 // ---------------------------------------------------------------- Reconstruction
