@@ -1,0 +1,47 @@
+"""Finding and running the primservo executable."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+
+class HarnessError(RuntimeError):
+    """A known failure of the harness (no executable, bad arguments): one line, non-zero exit."""
+
+
+def find_primservo(explicit=None):
+    """--primservo PATH, else $PRIMSERVO, else `primservo` on PATH."""
+    for cand, origin in ((explicit, "--primservo"), (os.environ.get("PRIMSERVO"), "$PRIMSERVO")):
+        if cand:
+            p = Path(cand)
+            if not (p.is_file() and os.access(p, os.X_OK)):
+                raise HarnessError(f"{origin}={cand}: not an executable file")
+            return p
+    found = shutil.which("primservo")
+    if not found:
+        raise HarnessError("primservo executable not found: give --primservo PATH, set PRIMSERVO or put it on PATH")
+    return Path(found)
+
+
+def run_primservo(exe, mode, task, out_dir, images=None, timeout=None, extra=()):
+    """Run `primservo MODE TASK --out DIR [--images PATTERN]`; returns CompletedProcess."""
+    cmd = [str(exe), mode, str(task), "--out", str(out_dir)]
+    if images:
+        cmd += ["--images", str(images)]
+    cmd += list(extra)
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired as exc:
+        return subprocess.CompletedProcess(cmd, 124, exc.stdout or "", f"timeout after {timeout} s")
+
+
+def linkage_json(exe, task, timeout=60):
+    """`primservo linkage TASK --json` parsed."""
+    import json
+    res = subprocess.run([str(exe), "linkage", str(task), "--json"], capture_output=True, text=True, timeout=timeout)
+    if res.returncode != 0:
+        raise HarnessError(f"primservo linkage {task} exited {res.returncode}: {res.stderr.strip()[-300:]}")
+    return json.loads(res.stdout)
