@@ -244,7 +244,6 @@ Renderer::Sample Renderer::castRay(double x, double y, int i, int j) const {
   Sample best;
   best.depth = kInf;
   const double dd = x * x + y * y + 1;  // |d|^2
-  const double inv_norm_d = 1 / std::sqrt(dd);
   auto offer = [&best](double depth, double grey, int id) {
     if (depth > kNearDepth && depth < best.depth) best = Sample{grey, depth, id};
   };
@@ -256,10 +255,11 @@ Renderer::Sample Renderer::castRay(double x, double y, int i, int j) const {
     const double disc = b * b - dd * s.C;
     if (disc < 0) continue;
     const double root = std::sqrt(disc);
-    // n.l = sqrt(disc) / (r |d|) for both intersections.
-    const double grey = shade(root * inv_norm_d / s.radius);
     const double t_near = (b - root) / dd;
-    offer(t_near > kNearDepth ? t_near : (b + root) / dd, grey, s.id);
+    const double t = t_near > kNearDepth ? t_near : (b + root) / dd;
+    if (t <= kNearDepth || t >= best.depth) continue;
+    // n.l = sqrt(disc) / (r |d|) at both intersections.
+    offer(t, shade(std::min(1.0, root / (s.radius * std::sqrt(dd)))), s.id);
   }
 
   for (const CylinderInView &c : cylinders_) {
@@ -270,17 +270,22 @@ Renderer::Sample Renderer::castRay(double x, double y, int i, int j) const {
     const double A = dd - da * da;
     const double B = rayDot(x, y, c.p_perp);
     const double disc = B * B - A * c.C;
-    if (A > 1e-12 && disc >= 0) {
+    // A ray that misses the infinite cylinder misses its end discs too.
+    if (disc < 0) continue;
+    const double inv_norm_d = 1 / std::sqrt(dd);
+    if (A > 1e-12) {
       const double root = std::sqrt(disc);
       const double grey = shade(std::min(1.0, root * inv_norm_d / c.radius));
-      const double t_out = (B - root) / A, t_in = (B + root) / A;
+      const double inv_A = 1 / A;
+      const double t_out = (B - root) * inv_A, t_in = (B + root) * inv_A;
       if (std::fabs(t_out * da - c.pa) <= c.half_length) offer(t_out, grey, c.id + kOuterSide);
       if (std::fabs(t_in * da - c.pa) <= c.half_length) offer(t_in, grey, c.id + kInnerSide);
     }
     if (c.closed && std::fabs(da) > 1e-12) {
       const double grey = shade(std::fabs(da) * inv_norm_d);
+      const double inv_da = 1 / da;
       for (int sign : {1, -1}) {
-        const double t = (c.pa + sign * c.half_length) / da;
+        const double t = (c.pa + sign * c.half_length) * inv_da;
         if (t <= kNearDepth || t >= best.depth) continue;
         if (A * t * t - 2 * B * t + c.C <= 0) offer(t, grey, c.id + (sign > 0 ? kTopDisc : kBottomDisc));
       }
@@ -366,13 +371,18 @@ void Renderer::applyBlur() {
   if (settings_.blur_sigma <= 0.0) return;
   const std::vector<float> kernel = gaussianKernel(settings_.blur_sigma);
   const int radius = int(kernel.size() / 2), W = int(width_), H = int(height_);
+  std::vector<float> line(std::size_t(W + 2 * radius));  // one row with replicated borders
   for (int i = 0; i < H; ++i) {
     const float *in = &frame_[std::size_t(i) * W];
+    std::fill(line.begin(), line.begin() + radius, in[0]);
+    std::copy(in, in + W, line.begin() + radius);
+    std::fill(line.begin() + radius + W, line.end(), in[W - 1]);
     float *out = &scratch_[std::size_t(i) * W];
-    for (int j = 0; j < W; ++j) {
-      float sum = 0;
-      for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] * in[std::clamp(j + k, 0, W - 1)];
-      out[j] = sum;
+    for (int j = 0; j < W; ++j) out[j] = 0;
+    for (int k = 0; k <= 2 * radius; ++k) {
+      const float w = kernel[k];
+      const float *shifted = &line[k];
+      for (int j = 0; j < W; ++j) out[j] += w * shifted[j];
     }
   }
   for (int i = 0; i < H; ++i) {
@@ -386,17 +396,30 @@ void Renderer::applyBlur() {
   }
 }
 
+/// Adds Gaussian noise drawn from the renderer's mt19937 by Marsaglia's polar
+/// method, two values per accepted pair (std::normal_distribution is about
+/// twice as slow, and a frame needs width * height values).
 void Renderer::applyNoise() {
   if (settings_.noise_sigma <= 0.0) return;
-  std::normal_distribution<float> gaussian(0.f, float(settings_.noise_sigma));
-  for (float &value : frame_) value += gaussian(noise_engine_);
+  const float sigma = float(settings_.noise_sigma);
+  constexpr float kToUnit = 2.0f / 4294967296.0f;  // 32-bit integer to [0, 2)
+  std::size_t k = 0;
+  const std::size_t n = frame_.size();
+  while (k < n) {
+    const float a = float(noise_engine_()) * kToUnit - 1.0f, b = float(noise_engine_()) * kToUnit - 1.0f;
+    const float s = a * a + b * b;
+    if (s >= 1.0f || s == 0.0f) continue;
+    const float scale = sigma * std::sqrt(-2.0f * std::log(s) / s);
+    frame_[k++] += a * scale;
+    if (k < n) frame_[k++] += b * scale;
+  }
 }
 
 void Renderer::writeImage(vpImage<unsigned char> &I) const {
   if (I.getWidth() != width_ || I.getHeight() != height_) I.resize(height_, width_);
   unsigned char *out = I.bitmap;
   for (std::size_t k = 0; k < frame_.size(); ++k)
-    out[k] = static_cast<unsigned char>(std::lround(std::clamp(frame_[k], 0.f, 255.f)));
+    out[k] = static_cast<unsigned char>(std::clamp(frame_[k], 0.f, 255.f) + 0.5f);  // rounds: value >= 0
 }
 
 }  // namespace primservo

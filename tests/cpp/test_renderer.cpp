@@ -19,6 +19,8 @@
 #include <visp3/core/vpCylinder.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpSphere.h>
+#include <visp3/me/vpMe.h>
+#include <visp3/me/vpMeLine.h>
 
 #include "Renderer.h"
 
@@ -226,6 +228,47 @@ INSTANTIATE_TEST_SUITE_P(Poses, CylinderSilhouette,
                                            pose(0.0123, 0, 1, 0, 0, 0),         // vertical, sub-pixel offset
                                            pose(0.05, -0.02, 1.0, 10, 5, 20),   // tilted
                                            pose(-0.08, 0.03, 0.9, -15, 25, -35)));
+
+// What the silhouettes are for: ViSP's moving-edge line tracker, with the
+// task file's default settings, on a noisy frame, locks onto the true limbs.
+// Its own accuracy bounds the tolerance: in ViSP 3.5 the sites sit on whole
+// pixels along the normal and stay put unless the likelihood improves, so the
+// fitted line lands 0.3-0.75 px from the limb depending on where it started
+// (the renderer's own edges are checked to 0.1 px above).
+TEST(Renderer, MovingEdgeTrackerFindsTheTrueLimbs) {
+  const CylinderPrimitive cylinder = testCylinder();
+  const vpHomogeneousMatrix cMo = pose(0.05, -0.02, 1.0, 10, 5, 20);
+  RenderSettings settings;
+  settings.noise_sigma = 2.0;
+  vpImage<unsigned char> I = renderOnce({cylinder}, cMo, settings);
+  vpMe me;
+  me.setRange(10);
+  me.setThreshold(15000);
+  me.setSampleStep(5);
+  me.setMaskSize(5);
+  for (bool left : {true, false}) {
+    vpMeLine line;
+    line.setMe(&me);
+    line.setDisplay(vpMeSite::NONE);
+    auto limbPoint = [&](double v) {
+      const auto [uL, uR] = cylinderLimbsAtRow(cylinder, cMo, v);
+      return vpImagePoint(v, (left ? uL : uR) + 1.5);  // start 1.5 px off the limb
+    };
+    line.initTracking(I, limbPoint(100), limbPoint(380));
+    for (int k = 0; k < 3; ++k) line.track(I);
+    double A, B, C;  // A i + B j + C = 0
+    line.getEquationParam(A, B, C);
+    double max_distance = 0;
+    for (double v = 100; v <= 380; v += 20) {
+      const auto [uL, uR] = cylinderLimbsAtRow(cylinder, cMo, v);
+      const double signed_distance = (A * v + B * (left ? uL : uR) + C) / std::hypot(A, B) * (B > 0 ? 1 : -1);
+      max_distance = std::max(max_distance, std::fabs(signed_distance));
+    }
+    std::cout << (left ? "left " : "right") << " limb tracked by vpMeLine: max distance " << max_distance
+              << " px\n";
+    EXPECT_LT(max_distance, 1.0);
+  }
+}
 
 TEST(Renderer, CylinderIsBrighterThanBackgroundEverywhereAndWithinItsShadingRange) {
   const vpImage<unsigned char> I = renderOnce({testCylinder()}, pose(0.05, -0.02, 1.0, 10, 5, 20));
