@@ -1,0 +1,121 @@
+"""``primservo-harness``: the command line of the harness (parsing only; logic lives in the modules).
+
+Subcommands: generate, check, plot, sweep, linkage. Known errors (bad files, bad config,
+no executable) print one line and exit 2; failed checks exit 1.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from .logs import LogError
+from .runner import HarnessError
+from .taskfile import TaskError
+
+
+def _generate(a):
+    from .generate import generate
+    res = generate(a.spec, a.out, workers=a.workers, frames=a.frames)
+    print(f"{res['frames']} frames -> {res['pattern']}\nground truth: {res['ground_truth']}\ntask: {res['task']}")
+    return 0
+
+
+def _check(a):
+    from .check import check, format_table
+    results, run_dir = check(a.task, a.expect, a.out, a.primservo, a.mode, a.images, a.ground_truth, a.existing)
+    print(f"run: {run_dir}")
+    print(format_table(results))
+    return 0 if all(r.passed for r in results) else 1
+
+
+def _plot(a):
+    from .plot import plot_run
+    paths, _, _ = plot_run(a.run_dir, a.out, a.task)
+    for p in paths:
+        print(p)
+    return 0
+
+
+def _sweep(a):
+    from .runner import find_primservo
+    from .sweep import sweep
+    csv_path, rows = sweep(a.spec, find_primservo(a.primservo), a.out, a.jobs, a.timeout, progress=not a.quiet)
+    n_ok = sum(r.get("status") == "ok" for r in rows)
+    print(f"{csv_path}: {len(rows)} runs, {n_ok} ok, {len(rows) - n_ok} failed")
+    return 0
+
+
+def _linkage(a):
+    from .oracle import linkage
+    from .oracle import scene as S
+    from .taskfile import load_task
+    task = load_task(a.task)
+    if task.desired is None:
+        raise TaskError("pose.desired: missing (the linkage is computed at s_d)")
+    s_d = S.scene_features(task.scene, task.desired)
+    out = linkage.analyse(S.scene_interaction(task.scene, task.desired, s_d))
+    if a.json:
+        print(json.dumps(out))
+    else:
+        print(f"rank {out['rank']}, linkage {out['linkage']}")
+        for m in out["free_motions"]:
+            print(f"  free: {m}")
+    return 0
+
+
+def build_parser():
+    ap = argparse.ArgumentParser(prog="primservo-harness", description="Check, plot and stress primservo from the outside.")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    g = sub.add_parser("generate", help="render a synthetic sequence with ground truth and a task file")
+    g.add_argument("spec")
+    g.add_argument("--out", required=True)
+    g.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
+    g.add_argument("--frames", type=int, default=None, help="keep only the first N frames")
+    g.set_defaults(func=_generate)
+
+    c = sub.add_parser("check", help="run primservo and check its log against expectations")
+    c.add_argument("task")
+    c.add_argument("--expect", choices=["paper-cylinder", "paper-sphere"], default=None)
+    c.add_argument("--out", default=None, help="run folder (default out/check/<name>)")
+    c.add_argument("--primservo", default=None, help="executable (default $PRIMSERVO, then PATH)")
+    c.add_argument("--mode", choices=["simulate", "run"], default="simulate")
+    c.add_argument("--images", default=None, help="image pattern for --mode run")
+    c.add_argument("--ground-truth", default=None, help="ground_truth.csv of a generated sequence (run mode)")
+    c.add_argument("--existing", action="store_true", help="check the logs already in --out, do not run")
+    c.set_defaults(func=_check)
+
+    p = sub.add_parser("plot", help="the paper's panels from a run folder")
+    p.add_argument("run_dir")
+    p.add_argument("--out", default=None, help="default RUN_DIR/plots")
+    p.add_argument("--task", default=None, help="task file when summary.json has no task copy")
+    p.set_defaults(func=_plot)
+
+    s = sub.add_parser("sweep", help="many simulate runs over a grid or random draws")
+    s.add_argument("spec")
+    s.add_argument("--out", default=None)
+    s.add_argument("--jobs", type=int, default=None, help="parallel runs (default: cores)")
+    s.add_argument("--primservo", default=None)
+    s.add_argument("--timeout", type=float, default=600)
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=_sweep)
+
+    k = sub.add_parser("linkage", help="the oracle's rank, kernel and linkage at s_d of a task")
+    k.add_argument("task")
+    k.add_argument("--json", action="store_true")
+    k.set_defaults(func=_linkage)
+    return ap
+
+
+def main(argv=None):
+    a = build_parser().parse_args(argv)
+    try:
+        return a.func(a)
+    except (TaskError, LogError, HarnessError, FileNotFoundError) as exc:
+        print(f"primservo-harness {a.cmd}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
