@@ -320,6 +320,17 @@ void Renderer::castPixelCentres() {
   }
 }
 
+/// A straight edge through a pixel square separates its corners: a pixel whose
+/// four corners see the surface its centre sees is not crossed by a silhouette
+/// (up to edges curved on the scale of a pixel).
+bool Renderer::cornersDisagree(int i, int j, int centre_id) const {
+  const double px = cam_.get_px(), py = cam_.get_py(), u0 = cam_.get_u0(), v0 = cam_.get_v0();
+  for (double di : {-0.5, 0.5})
+    for (double dj : {-0.5, 0.5})
+      if (castRay((j + dj - u0) / px, (i + di - v0) / py, i, j).id != centre_id) return true;
+  return false;
+}
+
 /// Pixels whose 3x3 neighbourhood of centres sees more than one surface may be
 /// crossed by a silhouette (a straight edge through a pixel square always
 /// separates its 8 neighbours' centres): their grey level is the mean over
@@ -346,7 +357,7 @@ void Renderer::supersampleSilhouettes() {
           }
         }
       }
-      if (uniform) continue;
+      if (uniform || !cornersDisagree(i, j, id)) continue;
       double sum = 0;
       for (const auto &o : subpixel_offsets_) {
         const Sample s = castRay((j + o[0] - u0) / px, (i + o[1] - v0) / py, i, j);

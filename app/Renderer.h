@@ -99,6 +99,7 @@ class Renderer {
   Sample castRay(double x, double y, int i, int j) const;
   void castPixelCentres();
   void supersampleSilhouettes();
+  bool cornersDisagree(int i, int j, int centre_id) const;
   void applyLightGradient();
   void applyBlur();
   void applyNoise();

@@ -215,6 +215,9 @@ TEST_P(CylinderSilhouette, LimbsMatchVpCylinderToATenthOfAPixel) {
     EXPECT_GT(cov.rows, 300);
     EXPECT_LT(cov.max_row, 0.1);
     EXPECT_LT(cov.max_fit, 0.05);
+    // Linear interpolation of the mid-level crossing is itself biased by up to
+    // 0.086 px when every row has the same sub-pixel phase (vertical limbs);
+    // the coverage estimator above has no such bias, hence its tighter bound.
     EXPECT_GT(mid.rows, 300);
     EXPECT_LT(mid.max_fit, 0.1);
     std::cout << (left ? "left " : "right") << " limb: coverage max row error " << cov.max_row
