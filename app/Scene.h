@@ -46,7 +46,7 @@ struct SquarePrimitive {
   double side = 0.1;
 };
 
-/// Infinite 3D line (rendered as a thin bar when the scene is drawn), or a
+/// Infinite 3D line (not drawn by the renderer: it has no surface), or a
 /// line known only in the image when `geometry` is false.
 struct LinePrimitive {
   Vec3 point{0, 0, 0};

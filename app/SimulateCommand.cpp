@@ -1,6 +1,192 @@
+// `primservo simulate`: the closed loop on rendered images. Each iteration
+// renders the scene from the camera's pose, tracks it, computes T_c with the
+// task function and lets vpSimulatorCamera integrate it over dt.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <unistd.h>
+
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/io/vpImageIo.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+
+#include "Cli.h"
 #include "Commands.h"
-#include <stdexcept>
+#include "Progress.h"
+#include "Renderer.h"
+#include "RunLog.h"
+#include "ServoSession.h"
+#include "Task.h"
+
 namespace primservo {
-int runSimulate(const SimulateOptions &) { throw std::runtime_error("simulate: not implemented yet"); }
-int runRecorded(const RunOptions &) { throw std::runtime_error("run: not implemented yet"); }
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+std::array<double, 6> poseVector(const vpHomogeneousMatrix &oMc) {
+  const vpTranslationVector t = oMc.getTranslationVector();
+  const vpThetaUVector tu = oMc.getThetaUVector();
+  return {t[0], t[1], t[2], tu[0], tu[1], tu[2]};
+}
+
+void checkSimulatable(const Task &task) {
+  if (!task.cMo) throw ConfigError(task.source, "pose.initial", "missing key (simulate starts the camera there)");
+  for (size_t k = 0; k < task.scene.size(); ++k) {
+    const auto &p = task.scene[k];
+    if (!std::holds_alternative<CylinderPrimitive>(p) && !std::holds_alternative<SpherePrimitive>(p) &&
+        !std::holds_alternative<SquarePrimitive>(p))
+      throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
+                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use cylinder, sphere or square)");
+  }
+}
+
+void saveFrame(const vpImage<unsigned char> &I, const ServoSession &session, const std::string &dir, int iteration) {
+  vpImage<vpRGBa> annotated;
+  vpImageConvert::convert(I, annotated);
+  session.draw(annotated);
+  char name[64];
+  std::snprintf(name, sizeof name, "frame.%04d.png", iteration);
+  vpImageIo::write(annotated, (std::filesystem::path(dir) / name).string());
+}
+
+}  // namespace
+
+int runSimulate(const SimulateOptions &options) {
+  Task task = loadTask(options.task_path);
+  if (options.iterations) task.control.iterations = *options.iterations;
+  checkSimulatable(task);
+
+  ServoSession session(task);
+  session.setMotionKnown(true);
+  const CameraSpec &render_camera = task.render.camera ? *task.render.camera : task.camera;
+  Renderer renderer(task.scene, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
+
+  RunLog log(options.out_dir, session.s_d().size(), true);
+  copyTaskFile(options.task_path, options.out_dir);
+  const std::string frames_dir = (std::filesystem::path(options.out_dir) / "frames").string();
+  if (options.save_frames > 0) std::filesystem::create_directories(frames_dir);
+
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(task.control.dt);
+  robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
+
+  StageTimes render_times, track_times, control_times;
+  std::optional<int> convergence_iteration;
+  std::optional<int> lost_at;
+  std::string reason;
+  double final_err = NAN;
+  int iterations_done = 0;
+  Progress progress("simulate", task.control.iterations, options.quiet);
+
+  auto summary = [&](const std::string &failure) {
+    nlohmann::json j = {
+        {"name", task.name},
+        {"mode", "simulate"},
+        {"task_file", options.task_path},
+        {"iterations", iterations_done},
+        {"feature_names", session.featureNames()},
+        {"desired_features", session.s_d()},
+        {"converged", convergence_iteration.has_value() && !lost_at},
+        {"convergence_iteration", convergence_iteration ? nlohmann::json(*convergence_iteration) : nlohmann::json()},
+        {"convergence_threshold", task.control.convergence_threshold},
+        {"final_err_norm", std::isfinite(final_err) ? nlohmann::json(final_err) : nlohmann::json()},
+        {"tracking_lost", lost_at.has_value()},
+        {"lost_at", lost_at ? nlohmann::json(*lost_at) : nlohmann::json()},
+        {"reason", failure.empty() ? reason : failure},
+        {"rank", session.linkage().rank},
+        {"linkage", session.linkage().name},
+        {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt},
+                     {"iterations", task.control.iterations}}},
+        {"secondary", nlohmann::json::array()},
+        {"timing_us", {{"render", render_times.summary()}, {"track", track_times.summary()},
+                       {"control", control_times.summary()}}}};
+    for (const auto &s : task.secondary)
+      j["secondary"].push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity}, {"from", s.from}, {"to", s.to}});
+    writeSummary(options.out_dir, j);
+  };
+
+  try {
+    vpImage<unsigned char> I;
+    for (int k = 0; k < task.control.iterations; ++k) {
+      const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
+      auto start = Clock::now();
+      renderer.render(cMo, I);
+      render_times.add(microsecondsSince(start));
+
+      LogRow row;
+      row.iteration = k;
+      row.t = k * task.control.dt;
+      row.oMc = poseVector(cMo.inverse());
+      vpColVector v(6, 0.0);
+      start = Clock::now();
+      try {
+        if (k == 0) {
+          std::vector<TrackerSeed> seeds;
+          for (const auto &primitive : task.scene)
+            seeds.push_back(seedFromGeometry(primitive, cMo, task.camera.cam, render_camera.width, render_camera.height));
+          session.initTrackers(I, seeds);
+        } else {
+          session.track(I);
+        }
+        track_times.add(microsecondsSince(start));
+      } catch (const TrackingLost &lost) {
+        // Zero velocity, the row marked untracked, and stop (exit 3).
+        lost_at = k;
+        reason = lost.what();
+        row.tracked = false;
+        row.s = session.s();
+        row.s_d = session.s_d();
+        row.err_norm = NAN;
+        row.ground_truth = session.groundTruth(cMo);
+        log.write(row);
+        iterations_done = k + 1;
+        robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+        break;
+      }
+
+      start = Clock::now();
+      v = session.control(k);
+      control_times.add(microsecondsSince(start));
+
+      row.err_norm = session.errorNorm();
+      row.s = session.s();
+      row.s_d = session.s_d();
+      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
+      row.ground_truth = session.groundTruth(cMo);
+      log.write(row);
+      if (!convergence_iteration && row.err_norm < task.control.convergence_threshold) convergence_iteration = k;
+      final_err = row.err_norm;
+      iterations_done = k + 1;
+      if (options.save_frames > 0 && k % options.save_frames == 0) saveFrame(I, session, frames_dir, k);
+      progress.update(k, row.err_norm, session.phase(k));
+
+      robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+      session.applied(k, v);
+    }
+  } catch (const std::exception &error) {
+    progress.finish();
+    summary(std::string("stopped by an error: ") + error.what());
+    throw;
+  }
+  progress.finish();
+  summary("");
+
+  if (!options.quiet) {
+    std::cerr << "log: " << (std::filesystem::path(options.out_dir) / "log.csv").string() << "\n"
+              << "summary: " << (std::filesystem::path(options.out_dir) / "summary.json").string() << "\n";
+  }
+  if (lost_at) {
+    std::cerr << "primservo: tracking lost at iteration " << *lost_at << ": " << reason << "\n";
+    return kExitTrackingLost;
+  }
+  return kExitOk;
+}
+
 }  // namespace primservo

@@ -270,12 +270,14 @@ std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string 
 TrackerSpec readTracker(const Reader &r) {
   TrackerSpec t;
   if (!r.node().IsDefined()) return t;
-  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step"});
+  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px", "max_jump_deg"});
   t.range = static_cast<int>(r.positive("range", t.range));
   t.threshold = r.positive("threshold", t.threshold);
   t.sample_step = static_cast<int>(r.positive("sample_step", t.sample_step));
   t.mask_size = static_cast<int>(r.positive("mask_size", t.mask_size));
   t.ellipse_sample_step = static_cast<int>(r.positive("ellipse_sample_step", t.ellipse_sample_step));
+  t.max_jump_px = r.positive("max_jump_px", t.max_jump_px);
+  t.max_jump_deg = r.positive("max_jump_deg", t.max_jump_deg);
   return t;
 }
 

@@ -1,0 +1,60 @@
+#pragma once
+// The output folder of a run: log.csv written row by row (flushed, so a
+// killed run keeps its rows), summary.json at the end, the task file copied
+// beside them so that every folder says how it was made.
+
+#include <array>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace primservo {
+
+struct LogRow {
+  int iteration = 0;
+  double t = 0;
+  bool tracked = true;
+  double err_norm = 0;
+  std::vector<double> s, s_d;
+  std::array<double, 6> v{};                 ///< camera frame, m/s and rad/s
+  std::vector<double> ground_truth;          ///< simulate only
+  std::optional<std::array<double, 6>> oMc;  ///< camera pose in the object frame (t, θu rad), simulate only
+};
+
+class RunLog {
+ public:
+  /// Creates `out_dir` and log.csv with its header. Throws std::invalid_argument
+  /// naming the folder when it cannot be written.
+  RunLog(const std::string &out_dir, size_t feature_count, bool simulate);
+  void write(const LogRow &row);
+  const std::string &dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  size_t feature_count_;
+  bool simulate_;
+  std::ofstream csv_;
+};
+
+/// Median and 99th percentile of per-iteration durations of one stage.
+class StageTimes {
+ public:
+  void add(double microseconds) { samples_.push_back(microseconds); }
+  nlohmann::json summary() const;
+  double median() const;
+
+ private:
+  double percentile(double q) const;
+  std::vector<double> samples_;
+};
+
+/// Writes summary.json (atomically: a partial file is never left behind).
+void writeSummary(const std::string &out_dir, const nlohmann::json &summary);
+
+/// Copies the task file into the output folder as task.yaml.
+void copyTaskFile(const std::string &task_path, const std::string &out_dir);
+
+}  // namespace primservo

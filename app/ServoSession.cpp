@@ -1,0 +1,133 @@
+#include "ServoSession.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <visp3/core/vpMath.h>
+
+#include "DesiredFeatures.h"
+
+namespace primservo {
+namespace {
+
+/// The feature's name without the "k:" primitive prefix.
+std::string baseName(const std::string &name) {
+  const auto colon = name.find(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+}  // namespace
+
+ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatureStack(task.scene)) {
+  setDesiredFeatures(task, features_);
+  features_.addTo(function_);
+  function_.setLambda(task.control.lambda);
+  function_.setInteractionMode(task.control.interaction);
+  if (task.control.W) {
+    function_.setW(*task.control.W);
+    try {
+      function_.validateW();
+    } catch (const std::invalid_argument &error) {
+      throw ConfigError(task.source, "control.W", error.what());
+    }
+  }
+  linkage_ = analyseLinkage(function_.desiredInteractionMatrix());
+  schedule_ = TrajectorySchedule(task.secondary);
+  const vpMatrix projector = function_.freeMotionProjector();
+  for (size_t k = 0; k < task.secondary.size(); ++k) {
+    try {
+      trajectoryWeight(projector, task.secondary[k].axis);
+    } catch (const std::invalid_argument &error) {
+      throw ConfigError(task.source, "secondary[" + std::to_string(k) + "].axis",
+                        std::string(error.what()) + " (virtual linkage: " + linkage_.name + ")");
+    }
+  }
+  schedule_.setWeights(projector);
+  for (const auto &primitive : task.scene) {
+    try {
+      trackers_.push_back(makeTracker(primitive, task.tracker, task.camera.cam));
+    } catch (const std::invalid_argument &error) {
+      throw ConfigError(task.source, "scene", error.what());
+    }
+  }
+}
+
+void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds) {
+  for (size_t k = 0; k < trackers_.size(); ++k) trackers_[k]->init(I, seeds.at(k));
+  predicted_.clear();
+  updateFeatures();
+}
+
+void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed) {
+  trackers_.at(primitive)->init(I, seed);
+  predicted_.clear();
+}
+
+void ServoSession::track(const vpImage<unsigned char> &I) {
+  for (auto &tracker : trackers_) tracker->track(I);
+  updateFeatures();
+}
+
+void ServoSession::updateFeatures() {
+  const std::vector<double> previous = motion_known_ && !predicted_.empty() ? predicted_ : features_.current();
+  const bool check = !predicted_.empty() || !motion_known_;
+  for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
+  if (check && !previous.empty()) checkJump(previous, features_.current());
+}
+
+void ServoSession::checkJump(const std::vector<double> &previous, const std::vector<double> &now) const {
+  const auto names = features_.names();
+  const double px = task_.camera.cam.get_px();
+  for (size_t i = 0; i < now.size(); ++i) {
+    const std::string name = baseName(names[i]);
+    const double change = std::fabs(now[i] - previous[i]);
+    double limit;
+    if (name.rfind("theta", 0) == 0) {
+      limit = vpMath::rad(task_.tracker.max_jump_deg);
+    } else if (name == "mu" || name.rfind("n", 0) == 0) {
+      limit = 0.5 * std::fabs(previous[i]);  // moments: relative
+    } else {
+      limit = task_.tracker.max_jump_px / px;  // rho, x, y, xc, yc: normalised units
+    }
+    if (change > limit && std::isfinite(previous[i])) {
+      char text[160];
+      std::snprintf(text, sizeof text, "feature %s jumped by %.4g (limit %.4g) with no motion to explain it",
+                    names[i].c_str(), change, limit);
+      throw TrackingLost(text);
+    }
+  }
+}
+
+vpColVector ServoSession::control(int iteration) {
+  if (schedule_.empty()) return function_.computeControlLaw();
+  const SecondaryTerms terms = schedule_.terms(iteration, task_.control.dt);
+  return function_.computeControlLaw(&terms);
+}
+
+void ServoSession::applied(int iteration, const vpColVector &v) {
+  schedule_.advance(iteration, v, task_.control.dt);
+  if (!motion_known_) return;
+  // First-order prediction of the next features: s + L T_c dt (eq. 3).
+  const vpColVector s_dot = function_.L() * v;
+  predicted_ = features_.current();
+  for (size_t i = 0; i < predicted_.size(); ++i) predicted_[i] += s_dot[i] * task_.control.dt;
+}
+
+double ServoSession::errorNorm() const {
+  // ‖s − s_d‖ with line angles wrapped as vpFeatureLine::error does.
+  const auto s = features_.current(), s_d = features_.desired();
+  const auto names = features_.names();
+  double sum = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    double e = s[i] - s_d[i];
+    if (baseName(names[i]).rfind("theta", 0) == 0) e = std::remainder(e, 2 * M_PI);
+    sum += e * e;
+  }
+  return std::sqrt(sum);
+}
+
+void ServoSession::draw(vpImage<vpRGBa> &I) const {
+  for (const auto &tracker : trackers_) tracker->draw(I);
+}
+
+}  // namespace primservo

@@ -1,0 +1,71 @@
+#pragma once
+// The state of one servoing run (the "data" beside the immutable Task): the
+// features, the trackers, the task function and the secondary schedule.
+// simulate and run both drive it: image in, camera velocity out.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpRGBa.h>
+
+#include "FeatureBlocks.h"
+#include "Task.h"
+#include "Tracking.h"
+#include "visp_ext/Linkage.h"
+#include "visp_ext/TaskFunction.h"
+#include "visp_ext/TrajectoryTracking.h"
+
+namespace primservo {
+
+class ServoSession {
+ public:
+  /// Builds s_d, the task function (λ, interaction, W) and the schedule's
+  /// weights. Throws ConfigError for what the task file got wrong.
+  explicit ServoSession(const Task &task);
+  ServoSession(const ServoSession &) = delete;
+  ServoSession &operator=(const ServoSession &) = delete;
+
+  /// Starts the trackers on the first image, one seed per primitive.
+  void initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds);
+  /// Restarts the tracker of one primitive (re-detection after a loss).
+  void reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed);
+  /// Tracks every primitive into I and updates s. Throws TrackingLost.
+  void track(const vpImage<unsigned char> &I);
+  /// Updates s from the trackers as they are now (after init). Throws TrackingLost on a jump.
+  void updateFeatures();
+
+  /// T_c at an iteration (eq. 12) with the secondary schedule's terms.
+  vpColVector control(int iteration);
+  /// Tells the schedule (and the jump check) the velocity applied over dt.
+  void applied(int iteration, const vpColVector &v);
+
+  /// When the camera's motion is known (simulate) a jump is measured against
+  /// the motion it predicts, else against the previous features.
+  void setMotionKnown(bool known) { motion_known_ = known; }
+
+  std::vector<std::string> featureNames() const { return features_.names(); }
+  std::vector<double> s() const { return features_.current(); }
+  std::vector<double> s_d() const { return features_.desired(); }
+  double errorNorm() const;
+  std::vector<double> groundTruth(const vpHomogeneousMatrix &cMo) { return features_.fromGeometry(cMo); }
+  const LinkageAnalysis &linkage() const { return linkage_; }
+  std::string phase(int iteration) const { return schedule_.phase(iteration); }
+  void draw(vpImage<vpRGBa> &I) const;
+
+ private:
+  void checkJump(const std::vector<double> &previous, const std::vector<double> &now) const;
+
+  const Task &task_;
+  FeatureStack features_;
+  TaskFunction function_;
+  TrajectorySchedule schedule_;
+  LinkageAnalysis linkage_;
+  std::vector<std::unique_ptr<PrimitiveTracker>> trackers_;
+  bool motion_known_ = false;
+  std::vector<double> predicted_;  ///< s expected at the next image (simulate)
+};
+
+}  // namespace primservo

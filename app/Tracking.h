@@ -1,0 +1,59 @@
+#pragma once
+// ViSP's moving-edge trackers for one primitive: vpMeLine per line (one for a
+// line, two for a cylinder's limbs, four for a square's edges) or one
+// vpMeEllipse (sphere, ellipse). They give the image measurement in
+// normalised coordinates and report a loss as TrackingLost.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpRGBa.h>
+
+#include "ImageMeasurement.h"
+#include "Task.h"
+
+namespace primservo {
+
+class TrackingLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where a tracker starts, in pixels: two points per line, or an ellipse
+/// (centre and ViSP's moments n_ij in pixels²), or five or more contour points.
+struct TrackerSeed {
+  std::vector<std::array<vpImagePoint, 2>> lines;
+  bool has_ellipse = false;
+  vpImagePoint ellipse_center;
+  double n20 = 0, n11 = 0, n02 = 0;   ///< pixels²
+  std::vector<vpImagePoint> ellipse_points;  ///< alternative to the moments
+};
+
+class PrimitiveTracker {
+ public:
+  virtual ~PrimitiveTracker() = default;
+  /// Initialises on the first image. Throws TrackingLost if nothing is found.
+  virtual void init(const vpImage<unsigned char> &I, const TrackerSeed &seed) = 0;
+  /// Tracks into the next image. Throws TrackingLost with the reason.
+  virtual void track(const vpImage<unsigned char> &I) = 0;
+  virtual ImageMeasurement measurement() const = 0;
+  /// Draws the tracked primitive and its moving-edge sites.
+  virtual void draw(vpImage<vpRGBa> &I) const = 0;
+};
+
+/// The trackers for a primitive, with the task's settings and camera.
+std::unique_ptr<PrimitiveTracker> makeTracker(const Primitive &primitive, const TrackerSpec &settings,
+                                              const vpCameraParameters &cam);
+
+/// The tracker seed of a primitive seen from cMo (simulate knows the geometry):
+/// visible segments of its lines, shrunk away from their ends, or its ellipse.
+/// Throws TrackingLost when the primitive is not in the image.
+TrackerSeed seedFromGeometry(const Primitive &primitive, const vpHomogeneousMatrix &cMo, const vpCameraParameters &cam,
+                             unsigned width, unsigned height);
+
+}  // namespace primservo
