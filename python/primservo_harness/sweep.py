@@ -168,7 +168,8 @@ def _one_run(exe, task_path, run_dir, timeout):
     return res
 
 
-def _progress(done, total, failed, stream=sys.stderr):
+def _progress(done, total, failed, stream=None):
+    stream = stream or sys.stderr
     w = 30
     k = int(w * done / max(total, 1))
     stream.write(f"\rsweep [{'#' * k}{'.' * (w - k)}] {done}/{total} ({failed} failed)")

@@ -26,3 +26,38 @@ def primservo_exe():
 @pytest.fixture(scope="session")
 def repo():
     return REPO
+
+
+FAKE = '''#!{python}
+"""Fake primservo for the harness tests: simulate via the oracle loop; fails (exit 3,
+tracking lost) when render.noise_sigma >= 50; exit 2 on a bad task."""
+import json, sys
+from pathlib import Path
+import yaml
+from primservo_harness import simlog, taskfile as tf
+args = sys.argv[1:]
+mode, task_path = args[0], args[1]
+out = Path(args[args.index("--out") + 1])
+try:
+    task = tf.load_task(task_path)
+except tf.TaskError as exc:
+    print(f"error: {{exc}}", file=sys.stderr); sys.exit(2)
+noise = float((task.raw.get("render") or {{}}).get("noise_sigma", 0))
+simlog.simulate(task, out, iterations=int(task.control.get("iterations", 100)))
+if noise >= 50:
+    s = json.loads((out / "summary.json").read_text())
+    s.update(tracking_lost=True, lost_at=3, reason="tracking lost: too few moving-edge sites", converged=False)
+    (out / "summary.json").write_text(json.dumps(s))
+    print("tracking lost at iteration 3", file=sys.stderr)
+    sys.exit(3)
+'''
+
+
+@pytest.fixture
+def fake_primservo(tmp_path):
+    """An executable script standing in for primservo (simulate through the oracle loop)."""
+    import sys
+    p = tmp_path / "primservo"
+    p.write_text(FAKE.format(python=sys.executable))
+    p.chmod(0o755)
+    return p
