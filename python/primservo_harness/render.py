@@ -59,7 +59,18 @@ def _lattice(n):
     return (i + 0.5) / n - 0.5, np.mod(i * g + 0.5, n) / n - 0.5
 
 
-def _prims_in_camera(scene, cMo):
+def _cap_visible(Pc, n_out, r, cam):
+    """An end disc can be seen only from its outer side and when its projection meets the image."""
+    if -Pc @ n_out <= 0:
+        return False
+    box = Pc[None] + r * np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+    if np.any(box[:, 2] <= 1e-6):
+        return True
+    u, v = cam.to_pixels(box[:, 0] / box[:, 2], box[:, 1] / box[:, 2])
+    return u.max() >= -2 and u.min() <= cam.width + 1 and v.max() >= -2 and v.min() <= cam.height + 1
+
+
+def _prims_in_camera(scene, cMo, cam):
     out = []
     for prim in scene:
         t = prim["type"]
@@ -70,6 +81,7 @@ def _prims_in_camera(scene, cMo):
             q.update(P=transform_point(cMo, prim["point"]), a=transform_direction(cMo, prim["axis"]),
                      r=float(prim["radius"]), h=float(prim.get("length", 0.8)) / 2.0,
                      closed=bool(prim.get("closed", True)))
+            q["caps"] = [s for s in (-1.0, 1.0) if _cap_visible(q["P"] + s * q["h"] * q["a"], s * q["a"], q["r"], cam)]
         elif t == "square":
             e1, e2 = F.square_edge_frame(prim["normal"])
             q.update(C=transform_point(cMo, prim["center"]), n=transform_direction(cMo, prim["normal"]),
@@ -148,7 +160,7 @@ def _intersect_raw(q, dx, dy):
             ha = hx * a[0] + hy * a[1] + hz * a[2]
             nx, ny, nz = (hx - ha * a[0]) / r, (hy - ha * a[1]) / r, (hz - ha * a[2]) / r
         if q["closed"]:
-            for sgn in (-1.0, 1.0):
+            for sgn in q["caps"]:
                 Pc = P + sgn * h * a
                 with np.errstate(divide="ignore", invalid="ignore"):
                     tc = (Pc @ a) / da
@@ -211,7 +223,7 @@ def render(scene, cMo, cam, settings=None, frame=0):
     """Render the scene (task-file primitives, object frame) seen from cMo into a uint8 image."""
     st = settings or RenderSettings()
     H, W = cam.height, cam.width
-    prims = _prims_in_camera(scene, cMo)
+    prims = _prims_in_camera(scene, cMo, cam)
     grey = np.full((H, W), float(st.background), dtype=np.float32)
     ident = np.full((H, W), -1, dtype=np.int16)
     zbuf = np.full((H, W), np.inf)

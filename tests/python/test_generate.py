@@ -169,3 +169,11 @@ def test_generate_bad_spec_is_a_task_error(tmp_path):
     spec.write_text("scene: [{type: cylinder}]\n")
     with pytest.raises(tf.TaskError, match=r"scene\[0\]\.axis"):
         G.generate(spec, tmp_path / "out")
+
+
+def test_cylinder_end_cap_seen_along_the_axis():
+    """Looking down the axis only the near end disc shows: a circle of radius r/z_cap."""
+    scene = [{"type": "cylinder", "axis": np.array([0, 0, 1.0]), "point": np.zeros(3), "radius": 0.04, "length": 0.2}]
+    img = Rd.render(scene, se3.pose_to_matrix([0, 0, 1.0, 0, 0, 0]), CAM, FLAT)
+    R = 0.04 / 0.9 * CAM.px
+    assert coverage(img).sum() == pytest.approx(np.pi * R * R, abs=0.1 * 2 * np.pi * R)
