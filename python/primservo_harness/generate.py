@@ -60,12 +60,13 @@ def load_spec(path):
     return spec, raw
 
 
-def ground_truth(task, poses):
+def ground_truth(task, poses, scene=None):
     """(names, (N, n) exact features) along the trajectory, line branches continuous from s_d."""
-    ref = S.scene_features(task.scene, task.desired) if task.desired is not None else None
+    scene = scene or task.scene
+    ref = S.scene_features(scene, task.desired) if task.desired is not None else None
     rows = []
     for cMo in poses:
-        s = S.scene_features(task.scene, cMo, reference=ref)
+        s = S.scene_features(scene, cMo, reference=ref)
         rows.append(s)
         ref = s
     return task.feature_names(), np.array(rows)
@@ -155,9 +156,10 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     out.mkdir(parents=True, exist_ok=True)
     settings = RenderSettings.from_dict(raw.get("render"))
     cam = task.render_camera
-    pattern = render_sequence(task.scene, poses, cam, settings, out, workers)
+    scene = task.render_scene
+    pattern = render_sequence(scene, poses, cam, settings, out, workers)
 
-    names, gt = ground_truth(task, poses)
+    names, gt = ground_truth(task, poses, scene)
     with open(out / "ground_truth.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         pose_cols = [f"cMo_{c}" for c in ("tx", "ty", "tz", "rx", "ry", "rz")]
@@ -172,8 +174,8 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     out_task.setdefault("pose", {})["initial"] = tf.pose_to_file(poses[0])
     if task.desired is None:
         out_task["pose"]["desired"] = tf.pose_to_file(poses[-1])
-    for prim_raw, prim in zip(out_task["scene"], task.scene):
-        pts = init_points(prim, poses[0], task.camera)
+    for prim_raw, prim in zip(out_task["scene"], scene):
+        pts = init_points(prim, poses[0], cam)
         if pts is not None:
             prim_raw["init"] = pts
     out_task.setdefault("control", {})["iterations"] = len(poses)

@@ -109,6 +109,17 @@ class Task:
         merged.update(over)
         return camera_from_dict(merged, "render.camera")
 
+    @property
+    def render_scene(self):
+        """The renderer's scene: ``render.scene[i]`` keys override primitive i (sweeps use this to
+        give the controller a wrong radius); the ground truth follows the rendered scene."""
+        over = (self.raw.get("render") or {}).get("scene")
+        if not over:
+            return self.scene
+        if len(over) != len(self.scene):
+            raise TaskError(f"render.scene: expected {len(self.scene)} entries (one per primitive), got {len(over)}")
+        return [_normalise_primitive({**p, **(o or {})}, i) for i, (p, o) in enumerate(zip(self.scene, over))]
+
     def feature_names(self):
         return feature_names(self.scene)
 

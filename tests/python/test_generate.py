@@ -177,3 +177,23 @@ def test_cylinder_end_cap_seen_along_the_axis():
     img = Rd.render(scene, se3.pose_to_matrix([0, 0, 1.0, 0, 0, 0]), CAM, FLAT)
     R = 0.04 / 0.9 * CAM.px
     assert coverage(img).sum() == pytest.approx(np.pi * R * R, abs=0.1 * 2 * np.pi * R)
+
+
+def test_generate_cli(tmp_path):
+    import subprocess
+    import sys
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC)
+    res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "generate", str(spec), "--out",
+                          str(tmp_path / "o"), "--frames", "3", "--workers", "1"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert len(list((tmp_path / "o").glob("image.*.png"))) == 3
+    assert yaml.safe_load((tmp_path / "o" / "task.yaml").read_text())["control"]["iterations"] == 3
+
+
+def test_render_overrides_for_camera_and_scene():
+    raw = {"camera": {"px": 800, "py": 800}, "scene": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.02}],
+           "render": {"camera": {"px": 840}, "scene": [{"radius": 0.022}]}}
+    task = tf.task_from_dict(raw)
+    assert task.render_camera.px == 840 and task.render_camera.py == 800 and task.camera.px == 800
+    assert task.render_scene[0]["radius"] == 0.022 and task.scene[0]["radius"] == 0.02
