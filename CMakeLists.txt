@@ -13,6 +13,7 @@ find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-copy)
 

@@ -51,7 +51,7 @@ struct TrackerSpec {
   double threshold = 15000;    ///< likelihood threshold of a site
   int sample_step = 5;         ///< pixels between sites (lines); ellipses: degrees
   int mask_size = 5;           ///< convolution mask size
-  int ellipse_sample_step = 3; ///< degrees between ellipse sites (3.5.0: an angle)
+  int ellipse_sample_step = 6; ///< degrees between ellipse sites (3.5.0: an angle)
   double max_jump_px = 10;     ///< a feature moving more than this (pixels) in one frame, unexplained, is a loss
   double max_jump_deg = 5;     ///< the same for line angles
 };

@@ -13,6 +13,8 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureLine.h>
 
+#include "SubpixelEdges.h"
+
 namespace primservo {
 namespace {
 
@@ -20,6 +22,8 @@ constexpr double kBorderMargin = 8.0;      // pixels kept free along the image b
 constexpr double kSegmentShrink = 0.12;    // fraction dropped at both ends of a seed segment
 constexpr double kMinSiteFraction = 0.25;  // of the sites a tracker started with
 constexpr unsigned kMinSites = 6;
+constexpr double kRestartCentrePx = 0.3;        // ellipse: restart ViSP's tracker beyond this centre gap
+constexpr double kRestartSizeFraction = 0.01;   // or this relative gap in n20 + n02
 
 void configureMe(vpMe &me, const TrackerSpec &s, double sample_step) {
   me.setRange(static_cast<unsigned>(s.range));
@@ -109,6 +113,13 @@ vpImagePoint linePoint(const vpCameraParameters &cam, double rho, double theta, 
   return ip;
 }
 
+std::vector<vpImagePoint> goodSites(const std::list<vpMeSite> &sites) {
+  std::vector<vpImagePoint> points;
+  for (const auto &site : sites)
+    if (site.getState() == vpMeSite::NO_SUPPRESSION) points.emplace_back(site.get_ifloat(), site.get_jfloat());
+  return points;
+}
+
 void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   for (const auto &site : sites) {
     const vpColor color = site.getState() == vpMeSite::NO_SUPPRESSION ? vpColor::green : vpColor::red;
@@ -142,6 +153,7 @@ class LinesTracker : public PrimitiveTracker {
       initial_sites_.push_back(std::max(kMinSites, line->numberOfSignal()));
       lines_.push_back(std::move(line));
     }
+    measure(I);
   }
 
   void track(const vpImage<unsigned char> &I) override {
@@ -156,17 +168,10 @@ class LinesTracker : public PrimitiveTracker {
         throw TrackingLost("line " + std::to_string(k) + ": only " + std::to_string(sites) + " moving-edge sites left of " +
                            std::to_string(initial_sites_[k]));
     }
+    measure(I);
   }
 
-  ImageMeasurement measurement() const override {
-    ImageMeasurement m;
-    for (const auto &line : lines_) {
-      vpFeatureLine feature;
-      vpFeatureBuilder::create(feature, cam_, *line);
-      m.lines.push_back({feature.getRho(), feature.getTheta()});
-    }
-    return m;
-  }
+  ImageMeasurement measurement() const override { return measurement_; }
 
   void draw(vpImage<vpRGBa> &I) const override {
     const auto m = measurement();
@@ -180,9 +185,30 @@ class LinesTracker : public PrimitiveTracker {
   }
 
  private:
+  /// ViSP's line, then its sites refined to sub-pixel and the line fitted again.
+  void measure(const vpImage<unsigned char> &I) {
+    measurement_.lines.clear();
+    for (const auto &line : lines_) {
+      vpFeatureLine feature;
+      vpFeatureBuilder::create(feature, cam_, *line);
+      const ImageLine tracked{feature.getRho(), feature.getTheta()};
+      // The line's unit normal in pixels: (cos θ / px, sin θ / py), normalised.
+      double nu = std::cos(tracked.theta) / cam_.get_px(), nv = std::sin(tracked.theta) / cam_.get_py();
+      const double norm = std::hypot(nu, nv);
+      nu /= norm;
+      nv /= norm;
+      std::vector<vpImagePoint> edges;
+      for (const auto &site : goodSites(line->getMeList()))
+        if (auto refined = refineEdgePoint(I, site, nu, nv)) edges.push_back(*refined);
+      const auto fitted = fitLine(edges, cam_, tracked);
+      measurement_.lines.push_back(fitted ? *fitted : tracked);
+    }
+  }
+
   size_t count_;
   vpCameraParameters cam_;
   vpMe me_;
+  ImageMeasurement measurement_;
   std::vector<std::unique_ptr<vpMeLine>> lines_;
   std::vector<unsigned> initial_sites_;
 };
@@ -218,6 +244,7 @@ class EllipseTracker : public PrimitiveTracker {
     }
     initial_sites_ = std::max(kMinSites, ellipse_->numberOfSignal());
     checkInImage(I);
+    measure(I);
   }
 
   void track(const vpImage<unsigned char> &I) override {
@@ -231,9 +258,57 @@ class EllipseTracker : public PrimitiveTracker {
       throw TrackingLost("ellipse: only " + std::to_string(sites) + " moving-edge sites left of " +
                          std::to_string(initial_sites_));
     checkInImage(I);
+    measure(I);
   }
 
-  ImageMeasurement measurement() const override {
+  ImageMeasurement measurement() const override { return measurement_; }
+
+ private:
+  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted again.
+  void measure(const vpImage<unsigned char> &I) {
+    measurement_ = visp();
+    const vpImagePoint c = ellipse_->getCenter();
+    const vpColVector n = ellipse_->get_nij();
+    const double det = n[0] * n[2] - n[1] * n[1];
+    if (!(det > 0)) return;
+    std::vector<vpImagePoint> edges;
+    for (const auto &site : goodSites(ellipse_->getMeList())) {
+      // Normal of the conic (p − c)ᵀ Σ⁻¹ (p − c) = 4 at p: Σ⁻¹ (p − c).
+      const double du = site.get_u() - c.get_u(), dv = site.get_v() - c.get_v();
+      double nu = (n[2] * du - n[1] * dv) / det, nv = (-n[1] * du + n[0] * dv) / det;
+      const double norm = std::hypot(nu, nv);
+      if (norm <= 0) continue;
+      if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
+    }
+    const auto fitted = fitEllipse(edges, cam_);
+    if (!fitted) return;
+    measurement_.ellipse = *fitted;
+    // vpMeEllipse (3.5.0) drifts when its whole-pixel sites bias its own fit
+    // (on small ellipses it slowly shrinks onto the shading): when it strays
+    // from the refined ellipse, restart it there.
+    const ImageEllipse &visp_ellipse = *visp().ellipse;
+    const double px = cam_.get_px();
+    const double centre_gap = px * std::hypot(fitted->xc - visp_ellipse.xc, fitted->yc - visp_ellipse.yc);
+    const double size_gap = std::fabs((fitted->n20 + fitted->n02) / (visp_ellipse.n20 + visp_ellipse.n02) - 1);
+    if (centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction) restartAt(I, *fitted);
+  }
+
+  void restartAt(const vpImage<unsigned char> &I, const ImageEllipse &e) {
+    const double px = cam_.get_px(), py = cam_.get_py();
+    vpColVector param(5);
+    param[0] = cam_.get_u0() + px * e.xc;
+    param[1] = cam_.get_v0() + py * e.yc;
+    param[2] = e.n20 * px * px;
+    param[3] = e.n11 * px * py;
+    param[4] = e.n02 * py * py;
+    try {
+      ellipse_->initTracking(I, param);
+    } catch (const vpException &error) {
+      throw TrackingLost("ellipse: restart failed (" + what(error) + ")");
+    }
+  }
+
+  ImageMeasurement visp() const {
     const vpImagePoint c = ellipse_->getCenter();
     const vpColVector n = ellipse_->get_nij();  // pixels²
     const double px = cam_.get_px(), py = cam_.get_py();
@@ -246,6 +321,7 @@ class EllipseTracker : public PrimitiveTracker {
     return {{}, e};
   }
 
+ public:
   void draw(vpImage<vpRGBa> &I) const override {
     // Boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4 of the moments Σ = [[n20, n11], [n11, n02]].
     const vpImagePoint c = ellipse_->getCenter();
@@ -272,6 +348,7 @@ class EllipseTracker : public PrimitiveTracker {
 
   vpCameraParameters cam_;
   vpMe me_;
+  ImageMeasurement measurement_;
   std::unique_ptr<vpMeEllipse> ellipse_;
   unsigned initial_sites_ = kMinSites;
 };

@@ -8,5 +8,5 @@ pose:
   desired: [0, 0, 0.5, 0, 0, 0]
   initial: [0.04, -0.03, 0.62, 5, -8, 10]
 control: {lambda: 0.5, interaction: desired, dt: 0.04, iterations: 300}
-tracker: {range: 10, threshold: 15000, sample_step: 5, mask_size: 5, ellipse_sample_step: 3}
+tracker: {range: 10, threshold: 15000, sample_step: 5, mask_size: 5, ellipse_sample_step: 6}
 render: {noise_sigma: 2.0, seed: 1}

@@ -7,6 +7,6 @@ scene:
 pose:
   desired: [0, 0, 0.8, 0, 0, 20]          # rotated 20° about the optical axis: no edge is horizontal
   initial: [0.05, -0.03, 1.0, 8, -6, 35]
-control: {lambda: 0.5, interaction: desired, dt: 0.04, iterations: 400}
+control: {lambda: 1.0, interaction: desired, dt: 0.04, iterations: 400}
 tracker: {range: 10, threshold: 15000, sample_step: 5, mask_size: 5}
 render: {noise_sigma: 2.0, seed: 1}

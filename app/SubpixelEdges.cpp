@@ -1,0 +1,163 @@
+#include "SubpixelEdges.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <visp3/core/vpPixelMeterConversion.h>
+
+#include "visp_ext/LineConvention.h"
+
+namespace primservo {
+namespace {
+
+double bilinear(const vpImage<unsigned char> &I, double u, double v) {
+  const int j = static_cast<int>(std::floor(u)), i = static_cast<int>(std::floor(v));
+  if (i < 0 || j < 0 || i + 1 >= static_cast<int>(I.getHeight()) || j + 1 >= static_cast<int>(I.getWidth()))
+    return NAN;
+  const double a = u - j, b = v - i;
+  return (1 - a) * (1 - b) * I[i][j] + a * (1 - b) * I[i][j + 1] + (1 - a) * b * I[i + 1][j] + a * b * I[i + 1][j + 1];
+}
+
+double median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
+std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
+                                            double nv, int reach) {
+  // Intensity samples at t = −reach−1 … reach+1 along the normal, and their
+  // central differences g(t) for t = −reach … reach.
+  const int n = 2 * reach + 3;
+  double samples[32];
+  if (n > 32) return std::nullopt;
+  for (int k = 0; k < n; ++k) {
+    const double t = k - reach - 1;
+    samples[k] = bilinear(I, site.get_u() + t * nu, site.get_v() + t * nv);
+    if (std::isnan(samples[k])) return std::nullopt;
+  }
+  int best = -1;
+  double best_g = 0;
+  double g[32];
+  for (int k = 1; k < n - 1; ++k) {
+    g[k] = 0.5 * (samples[k + 1] - samples[k - 1]);
+    if (std::fabs(g[k]) > std::fabs(best_g)) {
+      best_g = g[k];
+      best = k;
+    }
+  }
+  if (best <= 1 || best >= n - 2 || std::fabs(best_g) < 2.0) return std::nullopt;  // peak at the border, or no edge
+  const double gm = std::fabs(g[best - 1]), g0 = std::fabs(g[best]), gp = std::fabs(g[best + 1]);
+  const double curvature = gm - 2 * g0 + gp;
+  const double offset = curvature < 0 ? 0.5 * (gm - gp) / curvature : 0.0;
+  const double t = best - reach - 1 + std::clamp(offset, -0.5, 0.5);
+  vpImagePoint refined;
+  refined.set_uv(site.get_u() + t * nu, site.get_v() + t * nv);
+  return refined;
+}
+
+std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
+                                 const ImageLine &reference) {
+  std::vector<std::array<double, 2>> xy;
+  for (const auto &p : points) {
+    double x, y;
+    vpPixelMeterConversion::convertPoint(cam, p, x, y);
+    xy.push_back({x, y});
+  }
+  std::vector<bool> keep(xy.size(), true);
+  ImageLine line = reference;
+  for (int pass = 0; pass < 2; ++pass) {
+    double mx = 0, my = 0, count = 0;
+    for (size_t k = 0; k < xy.size(); ++k)
+      if (keep[k]) mx += xy[k][0], my += xy[k][1], ++count;
+    if (count < 3) return std::nullopt;
+    mx /= count;
+    my /= count;
+    double sxx = 0, sxy = 0, syy = 0;
+    for (size_t k = 0; k < xy.size(); ++k) {
+      if (!keep[k]) continue;
+      const double dx = xy[k][0] - mx, dy = xy[k][1] - my;
+      sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
+    }
+    // The normal is the eigenvector of the scatter matrix with the smaller eigenvalue.
+    const double direction = 0.5 * std::atan2(2 * sxy, sxx - syy);  // of the line
+    line.theta = direction + M_PI / 2;
+    line.rho = mx * std::cos(line.theta) + my * std::sin(line.theta);
+    if (pass == 1) break;
+    std::vector<double> residuals;
+    for (const auto &p : xy) residuals.push_back(std::fabs(p[0] * std::cos(line.theta) + p[1] * std::sin(line.theta) - line.rho));
+    // Drop sites more than 3 robust sigmas (and at least 0.5 px) off the line.
+    const double limit = std::max(3 * 1.4826 * median(residuals), 0.5 / cam.get_px());
+    for (size_t k = 0; k < xy.size(); ++k) keep[k] = residuals[k] <= limit;
+  }
+  alignLineToReference(line.rho, line.theta, reference.rho, reference.theta);
+  return line;
+}
+
+namespace {
+
+/// Direct ellipse fit (OpenCV) in pixels; returns centre and Σ (pixels²).
+struct PixelEllipse {
+  double uc, vc, n20, n11, n02;
+};
+
+std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &points) {
+  if (points.size() < 6) return std::nullopt;
+  // OpenCV fits in float: centre the points first so no precision is lost.
+  double mu = 0, mv = 0;
+  for (const auto &p : points) mu += p.get_u(), mv += p.get_v();
+  mu /= points.size();
+  mv /= points.size();
+  std::vector<cv::Point2f> uv;
+  for (const auto &p : points) uv.emplace_back(static_cast<float>(p.get_u() - mu), static_cast<float>(p.get_v() - mv));
+  cv::RotatedRect fit;
+  try {
+    fit = cv::fitEllipseDirect(uv);
+  } catch (const cv::Exception &) {
+    return std::nullopt;
+  }
+  const double a = fit.size.width / 2, b = fit.size.height / 2;
+  if (!(a > 0 && b > 0) || !std::isfinite(a) || !std::isfinite(b)) return std::nullopt;
+  const double phi = fit.angle * M_PI / 180.0, c = std::cos(phi), s = std::sin(phi);
+  // Moments of the filled ellipse: Σ = R diag(a², b²) Rᵀ / 4.
+  return PixelEllipse{mu + fit.center.x, mv + fit.center.y, (a * a * c * c + b * b * s * s) / 4,
+                      (a * a - b * b) * s * c / 4, (a * a * s * s + b * b * c * c) / 4};
+}
+
+/// Approximate distance (pixels) of p to the ellipse boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4.
+double distanceToEllipse(const PixelEllipse &e, const vpImagePoint &p) {
+  const double det = e.n20 * e.n02 - e.n11 * e.n11;
+  const double du = p.get_u() - e.uc, dv = p.get_v() - e.vc;
+  const double q = (e.n02 * du * du - 2 * e.n11 * du * dv + e.n20 * dv * dv) / det;
+  const double radius = std::hypot(du, dv);
+  return std::fabs(std::sqrt(q) / 2 - 1) * radius;
+}
+
+}  // namespace
+
+std::optional<ImageEllipse> fitEllipse(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam) {
+  auto fit = fitPixelEllipse(points);
+  if (!fit) return std::nullopt;
+  // One pass of outlier rejection: sites that latched onto another edge.
+  std::vector<double> distances;
+  for (const auto &p : points) distances.push_back(distanceToEllipse(*fit, p));
+  const double limit = std::max(3 * 1.4826 * median(distances), 0.5);
+  std::vector<vpImagePoint> inliers;
+  for (size_t k = 0; k < points.size(); ++k)
+    if (distances[k] <= limit) inliers.push_back(points[k]);
+  if (inliers.size() < points.size()) {
+    if (auto refit = fitPixelEllipse(inliers)) fit = refit;
+  }
+  const double px = cam.get_px(), py = cam.get_py();
+  ImageEllipse e;
+  e.xc = (fit->uc - cam.get_u0()) / px;
+  e.yc = (fit->vc - cam.get_v0()) / py;
+  e.n20 = fit->n20 / (px * px);
+  e.n11 = fit->n11 / (px * py);
+  e.n02 = fit->n02 / (py * py);
+  return e;
+}
+
+}  // namespace primservo

@@ -1,0 +1,35 @@
+#pragma once
+// Sub-pixel refinement of ViSP's moving-edge sites. vpMeSite (3.5.0) places
+// each site on a whole pixel along its normal, which biases a fitted line by
+// up to half a pixel when the edge is nearly aligned with the pixel grid. Each
+// site is moved to the peak of the intensity gradient along its normal
+// (parabola through the three samples around the peak), then the primitive is
+// fitted again: total least squares for a line, a direct ellipse fit for an
+// ellipse.
+
+#include <optional>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+#include "ImageMeasurement.h"
+
+namespace primservo {
+
+/// The edge point nearest `site` along the unit normal (nu, nv), in pixels;
+/// nothing when no clear gradient peak lies within `reach` pixels.
+std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
+                                            double nv, int reach = 3);
+
+/// Line x cos θ + y sin θ = ρ (normalised) through edge points given in
+/// pixels, by total least squares with one pass of outlier rejection. The
+/// representation closest to `reference` is returned. Nothing with < 3 points.
+std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
+                                 const ImageLine &reference);
+
+/// Ellipse (centre and n_ij, normalised) through edge points given in pixels.
+std::optional<ImageEllipse> fitEllipse(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam);
+
+}  // namespace primservo
