@@ -81,6 +81,8 @@ int runCli(int argc, char **argv) {
   run_cmd->add_option("--save-frames", run.save_frames, "save every Nth frame with the tracked primitives drawn")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--video", run.video, "write the annotated frames as a video (needs OpenCV)");
+  run_cmd->add_flag("--skip-missing", run.skip_missing,
+                    "go on past a missing numbered frame with a warning (default: exit 2 before processing)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
 
   try {

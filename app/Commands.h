@@ -28,6 +28,7 @@ struct RunOptions {
   int save_frames = 0;
   std::string video;  ///< optional annotated video output
   bool quiet = false;
+  bool skip_missing = false;  ///< a missing numbered frame: warn and skip it instead of failing (exit 2)
 };
 
 int runLinkage(const LinkageOptions &options);

@@ -1,5 +1,312 @@
+// `primservo run`: the trackers and the control law on a recorded sequence,
+// open loop. Each frame is read, tracked (or, after a loss, re-detected
+// once), and the camera velocity T_c the control law would send a robot is
+// logged; nothing moves.
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/core/vpImageDraw.h>
+
+#include "AutoDetect.h"
+#include "Cli.h"
 #include "Commands.h"
-#include <stdexcept>
+#include "FrameWriter.h"
+#include "ImageSource.h"
+#include "Progress.h"
+#include "RunLog.h"
+#include "ServoSession.h"
+#include "Task.h"
+
 namespace primservo {
-int runRecorded(const RunOptions &) { throw std::runtime_error("run: not implemented yet"); }
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+std::string sceneKey(size_t k) { return "scene[" + std::to_string(k) + "]"; }
+
+const std::optional<ImageInit> &initOf(const Primitive &p) {
+  static const std::optional<ImageInit> none;
+  if (const auto *c = std::get_if<CylinderPrimitive>(&p)) return c->init;
+  if (const auto *s = std::get_if<SpherePrimitive>(&p)) return s->init;
+  if (const auto *l = std::get_if<LinePrimitive>(&p)) return l->init;
+  if (const auto *e = std::get_if<EllipsePrimitive>(&p)) return e->init;
+  return none;
+}
+
+void checkRunnable(const Task &task) {
+  for (size_t k = 0; k < task.scene.size(); ++k) {
+    const auto &p = task.scene[k];
+    if (std::holds_alternative<SquarePrimitive>(p) || std::holds_alternative<PointPrimitive>(p))
+      throw ConfigError(task.source, sceneKey(k) + ".type",
+                        primitiveTypeName(p) + " cannot be initialised in run (use cylinder, sphere, line or ellipse)");
+  }
+}
+
+vpImagePoint pixel(const PixelPoint &p) {
+  vpImagePoint ip;
+  ip.set_uv(p[0], p[1]);
+  return ip;
+}
+
+/// The seed given by the task's init points, checked against the image size.
+TrackerSeed seedFromPoints(const Task &task, size_t k, const ImageInit &init, unsigned width, unsigned height) {
+  for (size_t i = 0; i < init.points.size(); ++i) {
+    const auto &p = init.points[i];
+    if (!(p[0] >= 0 && p[1] >= 0 && p[0] <= width - 1.0 && p[1] <= height - 1.0)) {
+      std::ostringstream text;
+      text << "point " << i << " (" << p[0] << ", " << p[1] << ") is outside the " << width << "x" << height
+           << " image";
+      throw ConfigError(task.source, sceneKey(k) + ".init", text.str());
+    }
+  }
+  TrackerSeed seed;
+  const Primitive &p = task.scene[k];
+  if (std::holds_alternative<CylinderPrimitive>(p)) {
+    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
+    seed.lines.push_back({pixel(init.points[2]), pixel(init.points[3])});
+  } else if (std::holds_alternative<LinePrimitive>(p)) {
+    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
+  } else {
+    for (const auto &q : init.points) seed.ellipse_points.push_back(pixel(q));
+  }
+  return seed;
+}
+
+nlohmann::json pointsRecord(const Primitive &p, const ImageInit &init) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto &q : init.points) points.push_back({q[0], q[1]});
+  return {{"type", primitiveTypeName(p)}, {"mode", "points"}, {"points", points}};
+}
+
+void drawSeed(vpImage<vpRGBa> &I, const TrackerSeed &seed) {
+  for (const auto &line : seed.lines) vpImageDraw::drawLine(I, line[0], line[1], vpColor::yellow, 2);
+  for (const auto &p : seed.ellipse_points) vpImageDraw::drawCross(I, p, 7, vpColor::yellow, 2);
+  if (seed.has_ellipse && seed.ellipse_points.empty()) {
+    // Boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4 of the seed's moments Σ.
+    const double l11 = std::sqrt(std::max(seed.n20, 1e-12)), l21 = seed.n11 / l11;
+    const double l22 = std::sqrt(std::max(seed.n02 - l21 * l21, 1e-12));
+    vpImagePoint previous;
+    for (int k = 0; k <= 90; ++k) {
+      const double t = 2 * M_PI * k / 90, a = 2 * std::cos(t), b = 2 * std::sin(t);
+      vpImagePoint p;
+      p.set_uv(seed.ellipse_center.get_u() + l11 * a, seed.ellipse_center.get_v() + l21 * a + l22 * b);
+      if (k > 0) vpImageDraw::drawLine(I, previous, p, vpColor::yellow, 2);
+      previous = p;
+    }
+  }
+}
+
+/// Starts or restarts every tracker on I. The jump check is off for this one
+/// update: a (re)initialisation is allowed to move the features.
+void startTrackers(ServoSession &session, const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds,
+                   bool first) {
+  session.setMotionKnown(true);  // no prediction yet: updateFeatures then skips the jump check
+  try {
+    if (first) {
+      session.initTrackers(I, seeds);
+    } else {
+      for (size_t k = 0; k < seeds.size(); ++k) session.reinitTracker(k, I, seeds[k]);
+      session.updateFeatures();
+    }
+  } catch (...) {
+    session.setMotionKnown(false);
+    throw;
+  }
+  session.setMotionKnown(false);
+}
+
+}  // namespace
+
+int runRecorded(const RunOptions &options) {
+  const Task task = loadTask(options.task_path);
+  checkRunnable(task);
+  ImageSource source({options.images, options.first, options.last, options.step, options.skip_missing});
+  ServoSession session(task);
+  session.setMotionKnown(false);  // open loop: jumps are measured against the previous frame
+
+  RunLog log(options.out_dir, session.s_d().size(), false);
+  copyTaskFile(options.task_path, options.out_dir);
+  FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
+
+  StageTimes read_times, track_times, control_times;
+  std::optional<int> convergence_iteration, lost_at;
+  std::string reason;
+  double final_err = NAN;
+  int iterations_done = 0, frames_read = 0;
+  nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
+  std::vector<int> reinitialised;
+  Progress progress("run", source.count(), options.quiet);
+
+  auto summary = [&](const std::string &failure) {
+    nlohmann::json j = {
+        {"name", task.name},
+        {"mode", "run"},
+        {"task_file", options.task_path},
+        {"images", options.images},
+        {"frames", {{"first", options.first}, {"last", options.last}, {"step", options.step}, {"read", frames_read}}},
+        {"iterations", iterations_done},
+        {"feature_names", session.featureNames()},
+        {"desired_features", session.s_d()},
+        {"converged", convergence_iteration.has_value() && !lost_at},
+        {"convergence_iteration", convergence_iteration ? nlohmann::json(*convergence_iteration) : nlohmann::json()},
+        {"convergence_threshold", task.control.convergence_threshold},
+        {"final_err_norm", std::isfinite(final_err) ? nlohmann::json(final_err) : nlohmann::json()},
+        {"tracking_lost", lost_at.has_value()},
+        {"lost_at", lost_at ? nlohmann::json(*lost_at) : nlohmann::json()},
+        {"reason", failure.empty() ? reason : failure},
+        {"losses", losses},
+        {"reinitialised_frames", reinitialised},
+        {"missing_frames", source.skipped()},
+        {"detected", detected},
+        {"rank", session.linkage().rank},
+        {"linkage", session.linkage().name},
+        {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}}},
+        {"timing_us", {{"read", read_times.summary()}, {"track", track_times.summary()},
+                       {"control", control_times.summary()}}}};
+    writeSummary(options.out_dir, j);
+  };
+
+  bool initialised = false;  // the trackers have started once (else this frame starts them)
+  bool redetect = false;     // this frame restarts them from automatic detection, once
+  try {
+    vpImage<unsigned char> I;
+    while (true) {
+      auto start = Clock::now();
+      if (!source.next(I)) break;
+      read_times.add(microsecondsSince(start));
+      ++frames_read;
+      if (I.getWidth() != task.camera.width || I.getHeight() != task.camera.height)
+        throw ConfigError(source.frameName(), "",
+                          "the image is " + std::to_string(I.getWidth()) + "x" + std::to_string(I.getHeight()) +
+                              " but the camera of " + task.source + " is " + std::to_string(task.camera.width) + "x" +
+                              std::to_string(task.camera.height));
+      const int k = source.position();
+
+      LogRow row;
+      row.iteration = k;
+      row.t = k * task.control.dt;
+      vpColVector v(6, 0.0);
+      std::vector<TrackerSeed> seeds;  // of this frame's detection or initialisation, for drawing
+      start = Clock::now();
+      try {
+        if (!initialised || redetect) {
+          Detector detector(I);
+          for (size_t p = 0; p < task.scene.size(); ++p) {
+            const auto &init = initOf(task.scene[p]);
+            nlohmann::json record;
+            std::string description;
+            if (!initialised && !redetect && init && !init->automatic()) {
+              seeds.push_back(seedFromPoints(task, p, *init, I.getWidth(), I.getHeight()));
+              record = pointsRecord(task.scene[p], *init);
+              description = "from the task's init points";
+            } else {
+              try {
+                seeds.push_back(detector.detect(task.scene[p], description, record));
+              } catch (const DetectionFailed &e) {
+                throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task.scene[p]) +
+                                   ": automatic detection failed: " + e.what());
+              }
+            }
+            record["primitive"] = p;
+            record["iteration"] = k;
+            record["frame"] = source.frameIndex();
+            detected.push_back(record);
+            if (!options.quiet || record["mode"] == "auto")
+              std::cerr << "primservo: frame " << source.frameIndex() << ": " << sceneKey(p) << " "
+                        << primitiveTypeName(task.scene[p]) << (redetect ? " re-detected: " : " initialised: ")
+                        << description << "\n";
+          }
+          startTrackers(session, I, seeds, !initialised);
+          if (redetect) reinitialised.push_back(k);
+          initialised = true;
+          redetect = false;
+        } else {
+          session.track(I);
+        }
+        track_times.add(microsecondsSince(start));
+      } catch (const TrackingLost &lost) {
+        // Zero velocity, the row marked untracked; one automatic re-detection
+        // in the next frame, or stop (exit 3).
+        losses.push_back({{"iteration", k}, {"frame", source.frameIndex()}, {"reason", lost.what()}});
+        row.tracked = false;
+        row.s = session.s();
+        row.s_d = session.s_d();
+        row.err_norm = NAN;
+        log.write(row);
+        iterations_done = k + 1;
+        session.applied(k, v);
+        if (frames.wants(k)) {
+          vpImage<vpRGBa> annotated;
+          vpImageConvert::convert(I, annotated);
+          for (const auto &seed : seeds) drawSeed(annotated, seed);
+          frames.write(k, annotated);
+        }
+        if (redetect) {  // this frame was the one re-detection: give up
+          lost_at = k;
+          reason = lost.what();
+          break;
+        }
+        redetect = true;  // after a loss, or a first initialisation that failed
+        if (!options.quiet)
+          std::cerr << "primservo: frame " << source.frameIndex() << ": tracking lost (" << lost.what()
+                    << "); re-detecting in the next frame\n";
+        continue;
+      }
+
+      start = Clock::now();
+      v = session.control(k);
+      control_times.add(microsecondsSince(start));
+      session.applied(k, v);
+
+      row.err_norm = session.errorNorm();
+      row.s = session.s();
+      row.s_d = session.s_d();
+      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
+      log.write(row);
+      if (!convergence_iteration && row.err_norm < task.control.convergence_threshold) convergence_iteration = k;
+      final_err = row.err_norm;
+      iterations_done = k + 1;
+      const bool detection_frame = !seeds.empty();
+      if (frames.wants(k, detection_frame)) {
+        vpImage<vpRGBa> annotated;
+        vpImageConvert::convert(I, annotated);
+        for (const auto &seed : seeds) drawSeed(annotated, seed);
+        session.draw(annotated);
+        frames.write(k, annotated, detection_frame);
+      }
+      progress.update(k, row.err_norm, session.phase(k));
+    }
+    if (redetect && !lost_at) {
+      // The sequence ended before re-detection could be tried.
+      lost_at = iterations_done - 1;
+      reason = losses.back().value("reason", std::string());
+    }
+  } catch (const std::exception &error) {
+    progress.finish();
+    summary(std::string("stopped by an error: ") + error.what());
+    throw;
+  }
+  progress.finish();
+  summary("");
+
+  if (!options.quiet) {
+    std::cerr << "log: " << (std::filesystem::path(options.out_dir) / "log.csv").string() << "\n"
+              << "summary: " << (std::filesystem::path(options.out_dir) / "summary.json").string() << "\n";
+  }
+  if (lost_at) {
+    std::cerr << "primservo: tracking lost at iteration " << *lost_at << " and not recovered: " << reason << "\n";
+    return kExitTrackingLost;
+  }
+  return kExitOk;
+}
+
 }  // namespace primservo

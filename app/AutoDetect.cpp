@@ -1,0 +1,277 @@
+#include "AutoDetect.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+#include <visp3/core/vpImageConvert.h>
+
+namespace primservo {
+namespace {
+
+constexpr double kCannyLow = 40, kCannyHigh = 120;  // on the Gaussian-smoothed image, L2 gradient
+constexpr double kMergeAngle = 2.0 * M_PI / 180;    // segments on one line: angle and distance
+constexpr double kMergeDistance = 3.0;              // pixels
+constexpr double kLimbAngle = 10.0 * M_PI / 180;    // limbs converge under perspective
+constexpr double kMinLimbGap = 4.0;                 // pixels between the two limbs
+constexpr double kBorder = 3.0;                     // contour points this close to the border are the border's
+constexpr double kSeedMargin = 8.0;                 // seeds keep this far from the border (mask size)
+constexpr double kSeedShrink = 0.1;                 // fraction of a seed segment dropped at each end
+constexpr double kMaxEllipseResidual = 1.5;         // pixels, RMS
+
+/// Angle difference of two line normals in [0, π), and whether it wrapped (ρ then flips sign).
+double angleGap(double t1, double t2, bool &wrapped) {
+  double d = std::fabs(t1 - t2);
+  wrapped = d > M_PI / 2;
+  return wrapped ? M_PI - d : d;
+}
+
+double distanceToLine(const DetectedLine &l, double u, double v) {
+  return std::fabs(u * std::cos(l.theta) + v * std::sin(l.theta) - l.rho);
+}
+
+std::string format(const char *fmt, double a, double b, double c, double d) {
+  char text[128];
+  std::snprintf(text, sizeof text, fmt, a, b, c, d);
+  return text;
+}
+
+/// Clips the segment a–b to the rectangle [m, w−1−m] × [m, h−1−m].
+bool clip(vpImagePoint &a, vpImagePoint &b, double w, double h, double m) {
+  double t0 = 0, t1 = 1;
+  const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
+  const double p[4] = {-du, du, -dv, dv};
+  const double q[4] = {a.get_u() - m, w - 1 - m - a.get_u(), a.get_v() - m, h - 1 - m - a.get_v()};
+  for (int k = 0; k < 4; ++k) {
+    if (std::fabs(p[k]) < 1e-12) {
+      if (q[k] < 0) return false;
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
+  }
+  if (t0 >= t1) return false;
+  const vpImagePoint a0 = a;
+  a.set_uv(a0.get_u() + t0 * du, a0.get_v() + t0 * dv);
+  b.set_uv(a0.get_u() + t1 * du, a0.get_v() + t1 * dv);
+  return true;
+}
+
+/// Straight edges: HoughLinesP segments merged into lines, by decreasing support.
+std::vector<DetectedLine> findLines(const cv::Mat &edges, unsigned width, unsigned height) {
+  std::vector<cv::Vec4i> segments;
+  const double min_length = std::max(20.0, 0.08 * std::min(width, height));
+  cv::HoughLinesP(edges, segments, 1, M_PI / 360, 40, min_length, 5);
+  std::sort(segments.begin(), segments.end(), [](const cv::Vec4i &s, const cv::Vec4i &t) {
+    return std::hypot(s[2] - s[0], s[3] - s[1]) > std::hypot(t[2] - t[0], t[3] - t[1]);
+  });
+  struct Cluster {
+    DetectedLine line;
+    double tmin, tmax;  // extent along the direction (−sin θ, cos θ)
+  };
+  std::vector<Cluster> clusters;
+  for (const auto &s : segments) {
+    const double du = s[2] - s[0], dv = s[3] - s[1], length = std::hypot(du, dv);
+    double theta = std::atan2(du, -dv);  // normal of the direction (du, dv)
+    if (theta < 0) theta += M_PI;
+    if (theta >= M_PI) theta -= M_PI;
+    const double rho = s[0] * std::cos(theta) + s[1] * std::sin(theta);
+    Cluster *home = nullptr;
+    for (auto &c : clusters) {
+      bool wrapped;
+      if (angleGap(theta, c.line.theta, wrapped) > kMergeAngle) continue;
+      if (distanceToLine(c.line, s[0], s[1]) > kMergeDistance || distanceToLine(c.line, s[2], s[3]) > kMergeDistance)
+        continue;
+      home = &c;
+      break;
+    }
+    const auto along = [](const DetectedLine &l, double u, double v) { return -u * std::sin(l.theta) + v * std::cos(l.theta); };
+    if (!home) {
+      Cluster c;
+      c.line.theta = theta;
+      c.line.rho = rho;
+      c.line.support = 0;
+      c.tmin = c.tmax = along(c.line, s[0], s[1]);
+      clusters.push_back(c);
+      home = &clusters.back();
+    }
+    home->line.support += length;
+    for (double t : {along(home->line, s[0], s[1]), along(home->line, s[2], s[3])}) {
+      home->tmin = std::min(home->tmin, t);
+      home->tmax = std::max(home->tmax, t);
+    }
+  }
+  std::vector<DetectedLine> lines;
+  for (auto &c : clusters) {
+    const double ct = std::cos(c.line.theta), st = std::sin(c.line.theta);
+    c.line.a.set_uv(c.line.rho * ct - c.tmin * st, c.line.rho * st + c.tmin * ct);
+    c.line.b.set_uv(c.line.rho * ct - c.tmax * st, c.line.rho * st + c.tmax * ct);
+    lines.push_back(c.line);
+  }
+  std::sort(lines.begin(), lines.end(), [](const DetectedLine &l, const DetectedLine &m) { return l.support > m.support; });
+  (void)width;
+  (void)height;
+  return lines;
+}
+
+/// RMS distance (approximate, pixels) of points to an ellipse.
+double ellipseResidual(const DetectedEllipse &e, const std::vector<cv::Point> &points) {
+  const double c = std::cos(e.angle), s = std::sin(e.angle);
+  double sum = 0;
+  for (const auto &p : points) {
+    const double du = p.x - e.u, dv = p.y - e.v;
+    const double x = (du * c + dv * s) / e.a, y = (-du * s + dv * c) / e.b;
+    const double r = std::hypot(x, y);
+    if (r < 1e-9) return 1e9;
+    const double d = (r - 1) * std::hypot(e.a * x, e.b * y) / r;  // radial distance, scaled
+    sum += d * d;
+  }
+  return std::sqrt(sum / points.size());
+}
+
+/// Ellipses fitted to the edge contours, the best first (most points on the ellipse, small residual).
+std::vector<DetectedEllipse> findEllipses(const cv::Mat &edges, unsigned width, unsigned height) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  std::vector<DetectedEllipse> found;
+  for (const auto &contour : contours) {
+    if (contour.size() < 20) continue;
+    std::vector<cv::Point> points;  // the contour without what the image border cut
+    for (const auto &p : contour)
+      if (p.x >= kBorder && p.y >= kBorder && p.x <= width - 1 - kBorder && p.y <= height - 1 - kBorder) points.push_back(p);
+    if (points.size() < 20) continue;
+    const cv::RotatedRect r = cv::fitEllipse(points);
+    DetectedEllipse e;
+    e.u = r.center.x;
+    e.v = r.center.y;
+    const bool width_major = r.size.width >= r.size.height;
+    e.a = 0.5 * std::max(r.size.width, r.size.height);
+    e.b = 0.5 * std::min(r.size.width, r.size.height);
+    e.angle = (r.angle + (width_major ? 0.0 : 90.0)) * M_PI / 180;
+    if (!std::isfinite(e.a) || !std::isfinite(e.b) || e.b < 5 || e.a > 2.0 * (width + height)) continue;
+    if (e.u < 0 || e.v < 0 || e.u >= width || e.v >= height) continue;  // the centre must be seen
+    e.residual = ellipseResidual(e, points);
+    e.points = points.size();
+    const double perimeter = M_PI * (3 * (e.a + e.b) - std::sqrt((3 * e.a + e.b) * (e.a + 3 * e.b)));
+    if (e.residual > kMaxEllipseResidual || e.points < 0.25 * perimeter) continue;
+    found.push_back(e);
+  }
+  auto score = [](const DetectedEllipse &e) { return e.points / (1.0 + e.residual); };
+  std::sort(found.begin(), found.end(), [&](const DetectedEllipse &e, const DetectedEllipse &f) { return score(e) > score(f); });
+  // The two traces of one edge ring give nearly the same ellipse: keep the better.
+  std::vector<DetectedEllipse> distinct;
+  for (const auto &e : found) {
+    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const DetectedEllipse &f) {
+      return std::hypot(e.u - f.u, e.v - f.v) < 3 && std::fabs(e.a - f.a) < 3 && std::fabs(e.b - f.b) < 3;
+    });
+    if (!seen) distinct.push_back(e);
+  }
+  return distinct;
+}
+
+nlohmann::json lineRecord(const DetectedLine &l) {
+  return {{"a", {l.a.get_u(), l.a.get_v()}}, {"b", {l.b.get_u(), l.b.get_v()}}, {"support_px", l.support}};
+}
+
+}  // namespace
+
+void ellipseMoments(const DetectedEllipse &e, double &n20, double &n11, double &n02) {
+  // A filled ellipse of semi-axes a, b has μ20/area = a²/4 along its a axis.
+  const double c = std::cos(e.angle), s = std::sin(e.angle), a2 = e.a * e.a, b2 = e.b * e.b;
+  n20 = (a2 * c * c + b2 * s * s) / 4;
+  n02 = (a2 * s * s + b2 * c * c) / 4;
+  n11 = (a2 - b2) * s * c / 4;
+}
+
+Detector::Detector(const vpImage<unsigned char> &I) : width_(I.getWidth()), height_(I.getHeight()) {
+  cv::Mat grey, smooth, edges;
+  vpImageConvert::convert(I, grey);
+  cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.2);
+  cv::Canny(smooth, edges, kCannyLow, kCannyHigh, 3, true);
+  lines_ = findLines(edges, width_, height_);
+  ellipses_ = findEllipses(edges, width_, height_);
+  line_taken_.assign(lines_.size(), false);
+  ellipse_taken_.assign(ellipses_.size(), false);
+}
+
+const DetectedLine &Detector::takeLine(size_t k) {
+  line_taken_[k] = true;
+  return lines_[k];
+}
+
+std::array<vpImagePoint, 2> Detector::seedSegment(const DetectedLine &line) const {
+  vpImagePoint a = line.a, b = line.b;
+  if (!clip(a, b, width_, height_, kSeedMargin)) throw DetectionFailed("the detected edge lies on the image border");
+  const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
+  vpImagePoint a2, b2;
+  a2.set_uv(a.get_u() + kSeedShrink * du, a.get_v() + kSeedShrink * dv);
+  b2.set_uv(b.get_u() - kSeedShrink * du, b.get_v() - kSeedShrink * dv);
+  return {a2, b2};
+}
+
+TrackerSeed Detector::detect(const Primitive &primitive, std::string &description, nlohmann::json &record) {
+  TrackerSeed seed;
+  record = {{"type", primitiveTypeName(primitive)}, {"mode", "auto"}};
+  if (std::holds_alternative<LinePrimitive>(primitive)) {
+    for (size_t k = 0; k < lines_.size(); ++k) {
+      if (line_taken_[k]) continue;
+      const DetectedLine &l = takeLine(k);
+      seed.lines.push_back(seedSegment(l));
+      record["lines"] = {lineRecord(l)};
+      description = "line " + format("(%.1f, %.1f)-(%.1f, %.1f)", l.a.get_u(), l.a.get_v(), l.b.get_u(), l.b.get_v());
+      return seed;
+    }
+    throw DetectionFailed("no straight edge found");
+  }
+  if (std::holds_alternative<CylinderPrimitive>(primitive)) {
+    // The two near-parallel lines whose weaker one is the strongest: both limbs must be seen.
+    double best = 0;
+    size_t bi = 0, bj = 0;
+    for (size_t i = 0; i < lines_.size(); ++i) {
+      if (line_taken_[i]) continue;
+      for (size_t j = i + 1; j < lines_.size(); ++j) {
+        if (line_taken_[j]) continue;
+        bool wrapped;
+        if (angleGap(lines_[i].theta, lines_[j].theta, wrapped) > kLimbAngle) continue;
+        // Gap measured at the middle of the stronger line.
+        const double um = 0.5 * (lines_[i].a.get_u() + lines_[i].b.get_u());
+        const double vm = 0.5 * (lines_[i].a.get_v() + lines_[i].b.get_v());
+        if (distanceToLine(lines_[j], um, vm) < kMinLimbGap) continue;
+        const double score = std::min(lines_[i].support, lines_[j].support);
+        if (score > best) {
+          best = score;
+          bi = i;
+          bj = j;
+        }
+      }
+    }
+    if (best <= 0) throw DetectionFailed("no pair of near-parallel edges found (the two limbs of a cylinder)");
+    const DetectedLine &l1 = takeLine(bi), &l2 = takeLine(bj);
+    seed.lines.push_back(seedSegment(l1));
+    seed.lines.push_back(seedSegment(l2));
+    record["lines"] = {lineRecord(l1), lineRecord(l2)};
+    description = "limbs " + format("(%.1f, %.1f)-(%.1f, %.1f)", l1.a.get_u(), l1.a.get_v(), l1.b.get_u(), l1.b.get_v()) +
+                  " and " + format("(%.1f, %.1f)-(%.1f, %.1f)", l2.a.get_u(), l2.a.get_v(), l2.b.get_u(), l2.b.get_v());
+    return seed;
+  }
+  if (std::holds_alternative<SpherePrimitive>(primitive) || std::holds_alternative<EllipsePrimitive>(primitive)) {
+    for (size_t k = 0; k < ellipses_.size(); ++k) {
+      if (ellipse_taken_[k]) continue;
+      ellipse_taken_[k] = true;
+      const DetectedEllipse &e = ellipses_[k];
+      seed.has_ellipse = true;
+      seed.ellipse_center.set_uv(e.u, e.v);
+      ellipseMoments(e, seed.n20, seed.n11, seed.n02);
+      record["ellipse"] = {{"center", {e.u, e.v}}, {"semi_axes", {e.a, e.b}}, {"angle_deg", e.angle * 180 / M_PI},
+                           {"residual_px", e.residual}, {"contour_points", e.points}};
+      description = "ellipse centre " + format("(%.1f, %.1f), semi-axes %.1f x %.1f px", e.u, e.v, e.a, e.b);
+      return seed;
+    }
+    throw DetectionFailed("no closed contour fitted by an ellipse found");
+  }
+  throw DetectionFailed(primitiveTypeName(primitive) + " primitives cannot be detected automatically");
+}
+
+}  // namespace primservo

@@ -1,0 +1,76 @@
+#pragma once
+// Automatic initialisation of the trackers (`run`, `init: auto`): OpenCV finds
+// the primitives in one frame and the result is a TrackerSeed for ViSP's
+// moving-edge trackers, which then refine it.
+//
+// - line: the longest straight edge (Canny, then HoughLinesP segments merged
+//   into lines by angle and distance);
+// - cylinder: the two near-parallel long edges with the most support (its limbs);
+// - sphere, ellipse: the closed contour best fitted by an ellipse
+//   (cv::fitEllipse), contour points on the image border left out so that an
+//   ellipse partly outside the image is still found from its visible arc.
+//
+// Several primitives of one frame are detected in scene order by one
+// Detector: what a primitive took is not offered to the next ones.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <visp3/core/vpImage.h>
+
+#include "Scene.h"
+#include "Tracking.h"
+
+namespace primservo {
+
+/// Nothing in the frame looks like the primitive.
+class DetectionFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A straight edge found in the image (pixels): its extent and support.
+struct DetectedLine {
+  vpImagePoint a, b;
+  double support = 0;  ///< total length of the edge segments on it, pixels
+  double theta = 0;    ///< normal angle in [0, π), pixel frame
+  double rho = 0;      ///< u cos θ + v sin θ, pixels
+};
+
+/// An ellipse fitted to an edge contour (pixels).
+struct DetectedEllipse {
+  double u = 0, v = 0;        ///< centre
+  double a = 0, b = 0;        ///< semi-axes, a ≥ b
+  double angle = 0;           ///< of the a axis from the u axis, radians (v down)
+  double residual = 0;        ///< RMS distance of the contour points to the ellipse, pixels
+  size_t points = 0;          ///< contour points used
+};
+
+/// The second-order moments n_ij = μ_ij / area (pixels², ViSP's convention) of an ellipse.
+void ellipseMoments(const DetectedEllipse &e, double &n20, double &n11, double &n02);
+
+class Detector {
+ public:
+  /// Finds the edges, segments and contours of the frame once.
+  explicit Detector(const vpImage<unsigned char> &I);
+
+  /// The seed of one primitive (line, cylinder, sphere or ellipse), with a
+  /// one-line description and a JSON record of what was found. Throws DetectionFailed.
+  TrackerSeed detect(const Primitive &primitive, std::string &description, nlohmann::json &record);
+
+  const std::vector<DetectedLine> &lines() const { return lines_; }
+  const std::vector<DetectedEllipse> &ellipses() const { return ellipses_; }
+
+ private:
+  std::array<vpImagePoint, 2> seedSegment(const DetectedLine &line) const;
+  const DetectedLine &takeLine(size_t k);
+
+  unsigned width_, height_;
+  std::vector<DetectedLine> lines_;        ///< by decreasing support
+  std::vector<DetectedEllipse> ellipses_;  ///< by decreasing quality
+  std::vector<bool> line_taken_, ellipse_taken_;
+};
+
+}  // namespace primservo

@@ -1,0 +1,294 @@
+// `primservo run` on sequences rendered along known camera trajectories: the
+// features it logs are the ground truth within the accuracy (0.5 px in
+// ρ, 0.2° in θ, 0.5 px for the ellipse centre), with init points from the
+// task and with automatic detection, on clean frames and under real-world
+// conditions (noise, blur, lighting gradient, occlusion, an ellipse cut by the
+// image border); losses are re-detected once, or the run exits 3.
+
+#include "test_run_support.h"
+
+#include <visp3/core/vpImageDraw.h>
+#include <visp3/core/vpSphere.h>
+
+#include "Cli.h"
+
+namespace primservo {
+namespace {
+
+using namespace primservo::testing;
+
+constexpr double kPx = 800;
+constexpr double kRhoPx = 0.5, kThetaDeg = 0.2, kCentrePx = 0.5;
+
+RunOptions runOptions(const std::string &task, const std::string &images, const std::string &out) {
+  RunOptions o;
+  o.task_path = task;
+  o.images = images;
+  o.out_dir = out;
+  o.quiet = true;
+  return o;
+}
+
+std::string point(const vpImagePoint &p) {
+  std::ostringstream text;
+  text << "[" << p.get_u() << ", " << p.get_v() << "]";
+  return text.str();
+}
+
+/// The task's init block for the cylinder at cMo: two points on each limb.
+std::string cylinderInitPoints(const vpHomogeneousMatrix &cMo) {
+  const Task task = parseTask(cylinderTask(), "inline", ".");
+  const TrackerSeed seed = seedFromGeometry(task.scene[0], cMo, task.camera.cam, 640, 480);
+  return "[" + point(seed.lines[0][0]) + ", " + point(seed.lines[0][1]) + ", " + point(seed.lines[1][0]) + ", " +
+         point(seed.lines[1][1]) + "]";
+}
+
+/// Points on the sphere's contour at cMo, keeping those inside the image (an arc when it is cut).
+std::string sphereInitPoints(const vpHomogeneousMatrix &cMo, int count = 8) {
+  const Task task = parseTask(sphereTask(), "inline", ".");
+  const TrackerSeed seed = seedFromGeometry(task.scene[0], cMo, task.camera.cam, 640, 480);
+  const double l11 = std::sqrt(seed.n20), l21 = seed.n11 / l11, l22 = std::sqrt(seed.n02 - l21 * l21);
+  std::string list;
+  for (int k = 0; k < count; ++k) {
+    const double t = 2 * M_PI * k / count, a = 2 * std::cos(t), b = 2 * std::sin(t);
+    const double u = seed.ellipse_center.get_u() + l11 * a, v = seed.ellipse_center.get_v() + l21 * a + l22 * b;
+    if (u < 2 || v < 2 || u > 637 || v > 477) continue;
+    list += (list.empty() ? "[" : ", ") + std::string("[") + std::to_string(u) + ", " + std::to_string(v) + "]";
+  }
+  return list + "]";
+}
+
+struct Outcome {
+  int status;
+  Csv log;
+  nlohmann::json summary;
+  FeatureErrors errors;
+};
+
+Outcome runAndCompare(const TempDir &dir, const std::string &task_yaml, const std::vector<vpHomogeneousMatrix> &poses,
+                      const RenderSettings &settings = {}, const FrameEdit &edit = {}) {
+  const std::string task = writeFile(dir / "task.yaml", task_yaml);
+  const auto truth = renderSequence(task, poses, dir / "seq", settings, edit);
+  Outcome o;
+  o.status = runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
+  o.log = readCsv(dir / "out/log.csv");
+  o.summary = readJson(dir / "out/summary.json");
+  o.errors = compareToTruth(o.log, o.summary["feature_names"].get<std::vector<std::string>>(), truth, kPx);
+  std::cout << "[ measured ] worst |s - gt|: " << o.errors.str() << "\n";
+  return o;
+}
+
+void expectCylinderAccuracy(const Outcome &o, size_t frames) {
+  EXPECT_EQ(o.status, kExitOk);
+  ASSERT_EQ(o.log.rows.size(), frames);
+  for (const auto &row : o.log.rows) EXPECT_EQ(row[2], 1) << "frame " << row[0] << " not tracked";
+  for (const char *rho : {"rho1", "rho2"}) EXPECT_LT(o.errors.worst.at(rho), kRhoPx) << rho << " (px)";
+  for (const char *theta : {"theta1", "theta2"}) EXPECT_LT(o.errors.worst.at(theta), kThetaDeg) << theta << " (deg)";
+}
+
+void expectSphereAccuracy(const Outcome &o, size_t frames) {
+  EXPECT_EQ(o.status, kExitOk);
+  ASSERT_EQ(o.log.rows.size(), frames);
+  for (const auto &row : o.log.rows) EXPECT_EQ(row[2], 1) << "frame " << row[0] << " not tracked";
+  EXPECT_LT(o.errors.worst.at("xc"), kCentrePx) << "xc (px)";
+  EXPECT_LT(o.errors.worst.at("yc"), kCentrePx) << "yc (px)";
+}
+
+// --- both init modes on clean sequences ---------------------------------------
+
+TEST(RunSequences, CylinderOrbitAutomaticInit) {
+  TempDir dir;
+  const auto poses = cylinderTrajectory(40);
+  const Outcome o = runAndCompare(dir, cylinderTask("auto"), poses);
+  expectCylinderAccuracy(o, poses.size());
+  ASSERT_EQ(o.summary["detected"].size(), 1u);
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "auto");
+  EXPECT_EQ(o.summary["detected"][0]["lines"].size(), 2u);
+  EXPECT_EQ(o.summary["mode"], "run");
+  EXPECT_TRUE(o.summary["reinitialised_frames"].empty());
+  EXPECT_FALSE(o.summary["tracking_lost"].get<bool>());
+}
+
+TEST(RunSequences, CylinderOrbitInitPoints) {
+  TempDir dir;
+  const auto poses = cylinderTrajectory(40);
+  const Outcome o = runAndCompare(dir, cylinderTask(cylinderInitPoints(poses[0])), poses);
+  expectCylinderAccuracy(o, poses.size());
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "points");
+}
+
+TEST(RunSequences, SphereApproachAutomaticInit) {
+  TempDir dir;
+  const auto poses = sphereTrajectory(40);
+  const Outcome o = runAndCompare(dir, sphereTask(), poses);  // no init: automatic
+  expectSphereAccuracy(o, poses.size());
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "auto");
+  EXPECT_TRUE(o.summary["detected"][0].contains("ellipse"));
+}
+
+TEST(RunSequences, SphereApproachInitPoints) {
+  TempDir dir;
+  const auto poses = sphereTrajectory(40);
+  const Outcome o = runAndCompare(dir, sphereTask(sphereInitPoints(poses[0])), poses);
+  expectSphereAccuracy(o, poses.size());
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "points");
+}
+
+// --- real-world conditions -------------------------------------------------------
+
+TEST(RunConditions, CylinderNoiseSigma5) {
+  TempDir dir;
+  RenderSettings settings;
+  settings.noise_sigma = 5;
+  settings.seed = 7;
+  const auto poses = cylinderTrajectory(30);
+  expectCylinderAccuracy(runAndCompare(dir, cylinderTask("auto"), poses, settings), poses.size());
+}
+
+TEST(RunConditions, SphereNoiseSigma5) {
+  TempDir dir;
+  RenderSettings settings;
+  settings.noise_sigma = 5;
+  settings.seed = 3;
+  const auto poses = sphereTrajectory(30);
+  expectSphereAccuracy(runAndCompare(dir, sphereTask("auto"), poses, settings), poses.size());
+}
+
+TEST(RunConditions, CylinderBlur) {
+  TempDir dir;
+  RenderSettings settings;
+  settings.blur_sigma = 1.5;
+  const auto poses = cylinderTrajectory(30);
+  expectCylinderAccuracy(runAndCompare(dir, cylinderTask("auto"), poses, settings), poses.size());
+}
+
+TEST(RunConditions, CylinderLightingGradient) {
+  TempDir dir;
+  RenderSettings settings;
+  settings.light_gradient = 60;
+  settings.textured_background = true;
+  const auto poses = cylinderTrajectory(30);
+  expectCylinderAccuracy(runAndCompare(dir, cylinderTask("auto"), poses, settings), poses.size());
+}
+
+TEST(RunConditions, SphereLightingGradientAndBlur) {
+  TempDir dir;
+  RenderSettings settings;
+  settings.light_gradient = 60;
+  settings.blur_sigma = 1.0;
+  const auto poses = sphereTrajectory(30);
+  expectSphereAccuracy(runAndCompare(dir, sphereTask("auto"), poses, settings), poses.size());
+}
+
+TEST(RunConditions, CylinderWithPartlyOccludedLimb) {
+  TempDir dir;
+  const auto poses = cylinderTrajectory(30);
+  const Task task = parseTask(cylinderTask(), "inline", ".");
+  // A dark box over the middle third of the first limb, in every frame.
+  const FrameEdit occlude = [&](int k, vpImage<unsigned char> &I) {
+    const TrackerSeed seed = seedFromGeometry(task.scene[0], poses[k], task.camera.cam, 640, 480);
+    const double u = 0.5 * (seed.lines[0][0].get_u() + seed.lines[0][1].get_u());
+    for (int i = 170; i < 290; ++i)
+      for (int j = static_cast<int>(u) - 15; j < static_cast<int>(u) + 15; ++j) I[i][j] = 20;
+  };
+  expectCylinderAccuracy(runAndCompare(dir, cylinderTask("auto"), poses, {}, occlude), poses.size());
+}
+
+TEST(RunConditions, SpherePartlyOutsideTheImage) {
+  // The sphere's centre is 7 px from the left border (about 40% of its
+  // contour outside the image): the tracker follows the visible arc.
+  TempDir dir;
+  std::vector<vpHomogeneousMatrix> poses;
+  for (int k = 0; k < 30; ++k) poses.push_back(pose(-0.235 + 0.0004 * k, 0.01, 0.6, 0, 0, 0));
+  const Outcome automatic = runAndCompare(dir, sphereTask("auto"), poses);
+  expectSphereAccuracy(automatic, poses.size());
+  TempDir dir2;
+  const Outcome points = runAndCompare(dir2, sphereTask(sphereInitPoints(poses[0], 12)), poses);
+  expectSphereAccuracy(points, poses.size());
+}
+
+// --- losses ------------------------------------------------------------------------
+
+TEST(RunLosses, ReDetectionAfterALossRecovers) {
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  auto poses = cylinderTrajectory(20);
+  // Frame 8 shows nothing (the cylinder hidden): a loss; the next frame is re-detected.
+  const FrameEdit blank = [](int k, vpImage<unsigned char> &I) {
+    if (k == 8) I = 60;
+  };
+  const auto truth = renderSequence(task, poses, dir / "seq", {}, blank);
+  const int status = runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
+  EXPECT_EQ(status, kExitOk);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 20u);
+  EXPECT_EQ(log.at(8, "tracked"), 0);
+  for (const char *v : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) EXPECT_EQ(log.at(8, v), 0) << v;
+  EXPECT_EQ(log.at(9, "tracked"), 1);
+  const auto summary = readJson(dir / "out/summary.json");
+  EXPECT_EQ(summary["reinitialised_frames"], nlohmann::json::array({9}));
+  EXPECT_EQ(summary["losses"].size(), 1u);
+  EXPECT_FALSE(summary["tracking_lost"].get<bool>());
+  EXPECT_EQ(summary["detected"].size(), 2u);  // the first frame and the re-detection
+  const auto errors = compareToTruth(log, summary["feature_names"].get<std::vector<std::string>>(), truth, kPx);
+  EXPECT_LT(errors.worst.at("rho1"), kRhoPx);
+}
+
+TEST(RunLosses, UnrecoveredLossExits3WithTheLogUpToIt) {
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  const FrameEdit vanish = [](int k, vpImage<unsigned char> &I) {
+    if (k >= 6) I = 60;  // the edges vanish for good
+  };
+  renderSequence(task, cylinderTrajectory(15), dir / "seq", {}, vanish);
+  const int status = runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
+  EXPECT_EQ(status, kExitTrackingLost);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 8u);  // 0..5 tracked, 6 lost, 7 the failed re-detection
+  EXPECT_EQ(log.at(6, "tracked"), 0);
+  EXPECT_EQ(log.at(7, "tracked"), 0);
+  const auto summary = readJson(dir / "out/summary.json");
+  EXPECT_TRUE(summary["tracking_lost"].get<bool>());
+  EXPECT_EQ(summary["lost_at"], 7);
+  EXPECT_NE(summary["reason"].get<std::string>().find("automatic detection failed"), std::string::npos);
+}
+
+TEST(RunLosses, NothingToDetectInTheFirstFramesExits3) {
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", sphereTask("auto"));
+  renderSequence(task, sphereTrajectory(5), dir / "seq", {}, [](int, vpImage<unsigned char> &I) { I = 60; });
+  EXPECT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitTrackingLost);
+  EXPECT_EQ(readCsv(dir / "out/log.csv").rows.size(), 2u);
+}
+
+// --- outputs -------------------------------------------------------------------------
+
+TEST(RunOutputs, SavedFramesVideoAndFrameRange) {
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  renderSequence(task, cylinderTrajectory(20), dir / "seq", {}, {}, 100);  // frame.0100 .. frame.0119
+  RunOptions o = runOptions(task, dir / "seq/frame.%04d.png", dir / "out");
+  o.first = 104;
+  o.last = 115;
+  o.step = 2;
+  o.save_frames = 3;
+  o.video = dir / "out/run.avi";
+  EXPECT_EQ(runRecorded(o), kExitOk);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 6u);  // 104, 106, ..., 114
+  EXPECT_EQ(log.at(5, "iter"), 5);
+  EXPECT_NEAR(log.at(5, "t"), 0.2, 1e-12);
+  for (int k : {0, 3}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "out/frames/frame.%04d.png", k);
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/frames/frame.0001.png"));
+  ASSERT_TRUE(fs::exists(dir / "out/run.avi"));
+  EXPECT_GT(fs::file_size(dir / "out/run.avi"), 1000u);
+  const auto summary = readJson(dir / "out/summary.json");
+  for (const char *stage : {"read", "track", "control"}) EXPECT_GT(summary["timing_us"][stage]["count"], 0) << stage;
+}
+
+}  // namespace
+}  // namespace primservo
