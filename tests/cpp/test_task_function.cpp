@@ -8,6 +8,10 @@
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
 
+#include <visp3/core/vpCylinder.h>
+#include <visp3/visual_features/vpFeatureLine.h>
+
+#include "visp_ext/CylinderFeatures.h"
 #include "visp_ext/TaskFunction.h"
 #include "visp_ext/TrajectoryTracking.h"
 
@@ -195,4 +199,34 @@ TEST(TrajectoryTracking, AxisNames) {
   EXPECT_EQ(cameraAxisIndex("wz"), 5);
   EXPECT_EQ(cameraAxisIndex("vw"), -1);
   EXPECT_EQ(cameraAxisName(4), "wy");
+}
+
+TEST(TrajectoryTracking, CylinderTurnsAroundItsAxisAsInEquation21) {
+  // Paper §4.1 at s = s_d: the secondary task vx = V gives, after projection,
+  // T_c = β V (I − W⁺W) 1_x = V (1, 0, 0, 0, λ_ρ/α_d, 0) with β = β_paper/α_d².
+  const double r = 0.04, zd = 1.0, V = 0.05;
+  vpCylinder cylinder(0, 1, 0, 0, 0, zd, r);
+  cylinder.track(vpHomogeneousMatrix());
+  vpFeatureLine s1, s2, sd1, sd2;
+  buildCylinderLimbs(cylinder, s1, s2);
+  buildCylinderLimbs(cylinder, sd1, sd2);
+  TaskFunction task;
+  task.addFeature(s1, sd1);
+  task.addFeature(s2, sd2);
+  task.setLambda(0.5);
+  TrajectorySchedule schedule({{0, V, 0, 10}});
+  const vpMatrix P = task.freeMotionProjector();
+  schedule.setWeights(P);
+  const double rho_d = -r / std::sqrt(zd * zd - r * r), alpha_d = 1 + rho_d * rho_d;
+  const double lambda_rho = -zd / (zd * zd - r * r), beta_paper = lambda_rho * lambda_rho + alpha_d * alpha_d;
+  // (I − W⁺W) after eq. (18).
+  EXPECT_NEAR(P[0][0], alpha_d * alpha_d / beta_paper, 1e-12);
+  EXPECT_NEAR(P[0][4], lambda_rho * alpha_d / beta_paper, 1e-12);
+  EXPECT_NEAR(P[1][1], 1.0, 1e-12);
+  EXPECT_NEAR(schedule.weights()[0], beta_paper / (alpha_d * alpha_d), 1e-12);
+  const SecondaryTerms terms = schedule.terms(0, 0.04);
+  const vpColVector v = task.computeControlLaw(&terms);
+  EXPECT_NEAR(v[0], V, 1e-12);
+  EXPECT_NEAR(v[4], V * lambda_rho / alpha_d, 1e-12);
+  for (int i : {1, 2, 3, 5}) EXPECT_NEAR(v[i], 0.0, 1e-12);
 }

@@ -1,0 +1,221 @@
+// primservo simulate reproduces the paper's §4 from rendered images: the
+// shipped tasks converge as the paper shows, checked on the logged numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "Commands.h"
+#include "Subprocess.h"
+
+using namespace primservo;
+using namespace primservo::testing;
+
+namespace {
+
+/// log.csv as columns by name.
+struct Log {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  size_t column(const std::string &name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    throw std::runtime_error("no column " + name);
+  }
+  double at(size_t row, const std::string &name) const { return rows.at(row).at(column(name)); }
+};
+
+Log readLog(const std::string &dir) {
+  std::ifstream file(dir + "/log.csv");
+  Log log;
+  std::string line, cell;
+  std::getline(file, line);
+  std::stringstream header(line);
+  while (std::getline(header, cell, ',')) log.header.push_back(cell);
+  while (std::getline(file, line)) {
+    std::stringstream row(line);
+    std::vector<double> values;
+    while (std::getline(row, cell, ',')) values.push_back(std::stod(cell));
+    log.rows.push_back(values);
+  }
+  return log;
+}
+
+nlohmann::json readSummary(const std::string &dir) { return nlohmann::json::parse(readFile(dir + "/summary.json")); }
+
+/// Runs a shipped task once and keeps its output. ctest runs every test in a
+/// process of its own, so a run is reused when its summary is newer than this
+/// test binary and the task file.
+const std::string &simulated(const std::string &task) {
+  static std::map<std::string, std::string> done;
+  auto it = done.find(task);
+  if (it != done.end()) return it->second;
+  const std::string out = ::testing::TempDir() + "simulate_" + task + "_" + std::to_string(::getuid());
+  const auto summary = std::filesystem::path(out) / "summary.json";
+  std::error_code error;
+  const auto summary_time = std::filesystem::last_write_time(summary, error);
+  if (!error && summary_time > std::filesystem::last_write_time("/proc/self/exe") &&
+      summary_time > std::filesystem::last_write_time(shippedTask(task)))
+    return done[task] = out;
+  std::filesystem::remove_all(out);
+  SimulateOptions options;
+  options.task_path = shippedTask(task);
+  options.out_dir = out;
+  options.quiet = true;
+  EXPECT_EQ(runSimulate(options), 0);
+  return done[task] = out;
+}
+
+double maxOver(const Log &log, int from, int to, const std::function<double(size_t)> &f) {
+  double m = 0;
+  for (int k = from; k < to; ++k) m = std::max(m, f(k));
+  return m;
+}
+
+}  // namespace
+
+TEST(SimulateCylinder, ConvergesBeforeIteration200) {
+  const Log log = readLog(simulated("cylinder"));
+  const auto summary = readSummary(simulated("cylinder"));
+  ASSERT_EQ(log.rows.size(), 630u);
+  EXPECT_FALSE(summary["tracking_lost"].get<bool>());
+  EXPECT_EQ(summary["linkage"], "prismatic/revolute");
+  EXPECT_LT(log.at(199, "err_norm"), 1e-3);
+  EXPECT_LT(summary["convergence_iteration"].get<int>(), 200);
+  // Exponential decay: the error halves at least every 60 iterations early on.
+  EXPECT_GT(log.at(0, "err_norm"), 0.1);
+  EXPECT_LT(log.at(60, "err_norm"), 0.5 * log.at(0, "err_norm"));
+  EXPECT_LT(log.at(120, "err_norm"), 0.5 * log.at(60, "err_norm"));
+}
+
+TEST(SimulateCylinder, TurnsAroundTheCylinderDuringTheSecondaryTask) {
+  const Log log = readLog(simulated("cylinder"));
+  const double rho_d = -0.04 / std::sqrt(1 - 0.04 * 0.04), alpha_d = 1 + rho_d * rho_d;
+  const double lambda_rho = -1.0 / (1 - 0.04 * 0.04);
+  struct Segment {
+    int from, to;
+    double V;
+  };
+  for (const Segment &s : {Segment{210, 380, 0.05}, Segment{430, 630, -0.05}}) {
+    for (int k = s.from; k < s.to; ++k) {
+      EXPECT_NEAR(log.at(k, "v_x"), s.V, 0.02 * std::fabs(s.V)) << "iteration " << k;
+      // The compensating rotation of eq. (21): ωy = V λ_ρ / α_d.
+      EXPECT_NEAR(log.at(k, "w_y"), s.V * lambda_rho / alpha_d, 0.02 * std::fabs(s.V)) << "iteration " << k;
+      EXPECT_LT(log.at(k, "err_norm"), 2e-3) << "iteration " << k;
+    }
+  }
+  // The camera really moved around the cylinder: its distance to the axis
+  // stayed 1 m while it swept an arc (camera pose in the object frame).
+  const double x0 = log.at(200, "cam_tx"), z0 = log.at(200, "cam_tz");
+  const double x1 = log.at(379, "cam_tx"), z1 = log.at(379, "cam_tz");
+  EXPECT_NEAR(std::hypot(x1, z1), 1.0, 2e-3);
+  EXPECT_GT(std::hypot(x1 - x0, z1 - z0), 0.3);  // ~180 × 0.04 s × 5 cm/s = 0.36 m of arc
+}
+
+TEST(SimulateCylinder, TrackedLimbsFollowTheGeometry) {
+  const Log log = readLog(simulated("cylinder"));
+  const double px = 800;
+  for (size_t k = 0; k < log.rows.size(); ++k) {
+    for (int i : {0, 2}) EXPECT_LT(std::fabs(log.at(k, "s_" + std::to_string(i)) - log.at(k, "gt_" + std::to_string(i))) * px, 0.5);
+    for (int i : {1, 3})
+      EXPECT_LT(std::fabs(log.at(k, "s_" + std::to_string(i)) - log.at(k, "gt_" + std::to_string(i))) * 180 / M_PI, 0.2);
+  }
+}
+
+TEST(SimulateSphere, ReachesFiftyCentimetresCentred) {
+  const std::string dir = simulated("sphere");
+  const Log log = readLog(dir);
+  const auto summary = readSummary(dir);
+  EXPECT_EQ(summary["linkage"], "ball-and-socket");
+  const size_t last = log.rows.size() - 1;
+  EXPECT_LT(log.at(last, "err_norm"), 1e-3);
+  const double distance = std::sqrt(std::pow(log.at(last, "cam_tx"), 2) + std::pow(log.at(last, "cam_ty"), 2) +
+                                    std::pow(log.at(last, "cam_tz"), 2));
+  EXPECT_NEAR(distance, 0.5, 2e-3);
+  EXPECT_LT(std::hypot(log.at(last, "gt_0"), log.at(last, "gt_1")) * 800, 0.5);  // centred, in pixels
+}
+
+TEST(SimulateSphere, TrackedEllipseFollowsTheGeometry) {
+  const Log log = readLog(simulated("sphere"));
+  for (size_t k = 0; k < log.rows.size(); ++k) {
+    EXPECT_LT(std::hypot(log.at(k, "s_0") - log.at(k, "gt_0"), log.at(k, "s_1") - log.at(k, "gt_1")) * 800, 0.5) << k;
+    EXPECT_LT(std::fabs(log.at(k, "s_2") / log.at(k, "gt_2") - 1), 0.02) << k;
+  }
+}
+
+TEST(SimulateSquare, ConvergesToTheDesiredPoseInSixDof) {
+  const std::string dir = simulated("square");
+  const Log log = readLog(dir);
+  EXPECT_EQ(readSummary(dir)["linkage"], "rigid");
+  const size_t last = log.rows.size() - 1;
+  // Desired cdMo = [0, 0, 0.8, 0°, 0°, 20°]: the camera sits at (0, 0, −0.8) in
+  // the object frame, turned −20° about z.
+  EXPECT_NEAR(log.at(last, "cam_tx"), 0.0, 1e-3);
+  EXPECT_NEAR(log.at(last, "cam_ty"), 0.0, 1e-3);
+  EXPECT_NEAR(log.at(last, "cam_tz"), -0.8, 1e-3);
+  const double deg = 180 / M_PI;
+  EXPECT_NEAR(log.at(last, "cam_rx") * deg, 0.0, 0.1);
+  EXPECT_NEAR(log.at(last, "cam_ry") * deg, 0.0, 0.1);
+  EXPECT_NEAR(log.at(last, "cam_rz") * deg, -20.0, 0.1);
+}
+
+TEST(SimulateOutput, SummaryAndLogFollowTheInterface) {
+  const std::string dir = simulated("sphere");
+  const auto summary = readSummary(dir);
+  for (const char *key : {"name", "mode", "iterations", "feature_names", "converged", "convergence_iteration",
+                          "final_err_norm", "tracking_lost", "lost_at", "reason", "rank", "linkage", "timing_us"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  for (const char *stage : {"render", "track", "control"}) {
+    EXPECT_GT(summary["timing_us"][stage]["median"].get<double>(), 0.0) << stage;
+    EXPECT_GE(summary["timing_us"][stage]["p99"].get<double>(), summary["timing_us"][stage]["median"].get<double>());
+  }
+  EXPECT_EQ(summary["feature_names"], nlohmann::json({"xc", "yc", "mu"}));
+  const Log log = readLog(dir);
+  const std::vector<std::string> expected = {"iter", "t", "tracked", "err_norm", "s_0", "s_1", "s_2", "sd_0", "sd_1",
+                                             "sd_2", "v_x", "v_y", "v_z", "w_x", "w_y", "w_z", "gt_0", "gt_1", "gt_2",
+                                             "cam_tx", "cam_ty", "cam_tz", "cam_rx", "cam_ry", "cam_rz"};
+  EXPECT_EQ(log.header, expected);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/task.yaml"));
+}
+
+TEST(SimulateLoss, TargetLeavingTheImageStopsWithExitThree) {
+  // The desired pose puts the sphere far outside the image: the loop drives it out.
+  const std::string path = writeTask(
+      "leaving", "camera: {px: 800, py: 800, u0: 320, v0: 240}\n"
+                 "scene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.05}\n"
+                 "pose: {desired: [0.5, 0, 0.6, 0, 0, 0], initial: [0, 0, 0.6, 0, 0, 0]}\n"
+                 "control: {lambda: 1.0, iterations: 300}\n");
+  const std::string out = ::testing::TempDir() + "leaving";
+  std::filesystem::remove_all(out);
+  const auto r = runPrimservo("simulate " + path + " --out " + out + " --quiet");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("tracking lost"), std::string::npos) << r.err;
+  const auto summary = readSummary(out);
+  EXPECT_TRUE(summary["tracking_lost"].get<bool>());
+  const int lost_at = summary["lost_at"].get<int>();
+  EXPECT_GT(lost_at, 0);
+  EXPECT_FALSE(summary["reason"].get<std::string>().empty());
+  // Every row up to the loss is there; the last says untracked with zero velocity.
+  const Log log = readLog(out);
+  ASSERT_EQ(log.rows.size(), static_cast<size_t>(lost_at + 1));
+  EXPECT_EQ(log.at(lost_at, "tracked"), 0);
+  for (const char *v : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) EXPECT_EQ(log.at(lost_at, v), 0.0);
+  for (int k = 0; k < lost_at; ++k) EXPECT_EQ(log.at(k, "tracked"), 1);
+}
+
+TEST(SimulateFrames, SavesAnnotatedFrames) {
+  const std::string out = ::testing::TempDir() + "frames";
+  std::filesystem::remove_all(out);
+  const auto r = runPrimservo("simulate " + shippedTask("sphere") + " --out " + out + " --iterations 20 --save-frames 10 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/frames/frame.0000.png"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/frames/frame.0010.png"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/frames/frame.0005.png"));
+  EXPECT_EQ(readSummary(out)["iterations"], 20);
+}

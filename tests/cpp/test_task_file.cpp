@@ -1,0 +1,135 @@
+// Task files: what loads, and the one-line errors that name the key.
+#include <gtest/gtest.h>
+
+#include "Task.h"
+
+using namespace primservo;
+
+namespace {
+
+const char *kCamera = "camera: {px: 800, py: 800, u0: 320, v0: 240, width: 640, height: 480}\n";
+
+std::string withScene(const std::string &scene, const std::string &rest = "pose: {desired: [0, 0, 1, 0, 0, 0]}\n") {
+  return std::string(kCamera) + "scene:\n" + scene + rest;
+}
+
+/// The key named by the error parseTask throws on `yaml`.
+std::string errorKey(const std::string &yaml, std::string *message = nullptr) {
+  try {
+    parseTask(yaml, "task.yaml", ".");
+  } catch (const ConfigError &error) {
+    if (message) *message = error.what();
+    return error.key();
+  }
+  return "<no error>";
+}
+
+}  // namespace
+
+TEST(TaskFile, LoadsTheShippedCylinderTask) {
+  const Task task = loadTask(std::string(PRIMSERVO_SOURCE_DIR) + "/data/tasks/cylinder.yaml");
+  EXPECT_EQ(task.name, "cylinder-fig2");
+  ASSERT_EQ(task.scene.size(), 1u);
+  const auto &cylinder = std::get<CylinderPrimitive>(task.scene[0]);
+  EXPECT_DOUBLE_EQ(cylinder.radius, 0.04);
+  ASSERT_TRUE(task.cdMo);
+  EXPECT_DOUBLE_EQ((*task.cdMo)[2][3], 1.0);
+  ASSERT_EQ(task.secondary.size(), 2u);
+  EXPECT_EQ(task.secondary[0].from, 200);
+  EXPECT_EQ(task.secondary[0].to, 380);
+  EXPECT_DOUBLE_EQ(task.secondary[1].velocity, -0.05);
+  EXPECT_DOUBLE_EQ(task.camera.cam.get_px(), 800);
+}
+
+TEST(TaskFile, PosesAreMetresAndDegrees) {
+  const vpHomogeneousMatrix M = poseFromVector({0.1, 0.2, 0.3, 0, 0, 90});
+  EXPECT_DOUBLE_EQ(M[0][3], 0.1);
+  EXPECT_NEAR(M[0][0], 0.0, 1e-12);  // 90° about z
+  EXPECT_NEAR(M[1][0], 1.0, 1e-12);
+}
+
+TEST(TaskFile, MissingKeyIsNamed) {
+  EXPECT_EQ(errorKey(std::string(kCamera) + "pose: {desired: [0, 0, 1, 0, 0, 0]}\n"), "scene");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0]}\n")), "scene[0].radius");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n", "")), "pose.desired");
+}
+
+TEST(TaskFile, WrongTypeIsNamed) {
+  std::string message;
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: big}\n"), &message), "scene[0].radius");
+  EXPECT_NE(message.find("wrong type"), std::string::npos) << message;
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0], radius: 0.02}\n")), "scene[0].center");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n",
+                               "pose: {desired: [0, 0, 1, 0, 0, 0]}\ncontrol: {iterations: many}\n")),
+            "control.iterations");
+}
+
+TEST(TaskFile, NegativeRadiusIsRejected) {
+  std::string message;
+  EXPECT_EQ(errorKey(withScene("  - {type: cylinder, axis: [0, 1, 0], point: [0, 0, 0], radius: -0.04}\n"), &message),
+            "scene[0].radius");
+  EXPECT_NE(message.find("positive"), std::string::npos) << message;
+}
+
+TEST(TaskFile, CameraInsideTheCylinderIsRejected) {
+  std::string message;
+  EXPECT_EQ(errorKey(withScene("  - {type: cylinder, axis: [0, 1, 0], point: [0, 0, 0], radius: 2.0}\n"), &message),
+            "pose.desired");
+  EXPECT_NE(message.find("inside the cylinder"), std::string::npos) << message;
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n",
+                               "pose: {desired: [0, 0, 1, 0, 0, 0], initial: [0, 0, 0.01, 0, 0, 0]}\n")),
+            "pose.initial");
+}
+
+TEST(TaskFile, UnknownPrimitiveAndKeysAreRejected) {
+  std::string message;
+  EXPECT_EQ(errorKey(withScene("  - {type: torus, radius: 0.1}\n"), &message), "scene[0].type");
+  EXPECT_NE(message.find("torus"), std::string::npos);
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.02, colour: red}\n")),
+            "scene[0].colour");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n",
+                               "pose: {desired: [0, 0, 1, 0, 0, 0]}\ncontrl: {}\n")),
+            "contrl");
+}
+
+TEST(TaskFile, SecondaryScheduleIsChecked) {
+  const std::string sphere = "  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n";
+  const std::string pose = "pose: {desired: [0, 0, 1, 0, 0, 0]}\n";
+  EXPECT_EQ(errorKey(withScene(sphere, pose + "secondary:\n  - {axis: vq, velocity: 0.1, from: 0, to: 10}\n")),
+            "secondary[0].axis");
+  EXPECT_EQ(errorKey(withScene(sphere, pose + "secondary:\n  - {axis: wx, velocity: 0.1, from: 10, to: 5}\n")),
+            "secondary[0].to");
+}
+
+TEST(TaskFile, InitPointsAreCounted) {
+  EXPECT_EQ(errorKey(withScene("  - {type: ellipse, init: [[1, 2], [3, 4], [5, 6], [7, 8]]}\n",
+                               "desired_features: [0, 0, 0.01, 0, 0.01]\ndesired_depth: 0.5\n")),
+            "scene[0].init");
+  EXPECT_EQ(errorKey(withScene("  - {type: line, init: [[1, 2]]}\n", "desired_features: [0, 0]\ndesired_depth: 1\n")),
+            "scene[0].init");
+}
+
+TEST(TaskFile, InvalidYamlIsOneMessage) {
+  std::string message;
+  EXPECT_EQ(errorKey("camera: {px: 800\nscene: [", &message), "");
+  EXPECT_NE(message.find("not valid YAML"), std::string::npos);
+}
+
+TEST(TaskFile, CameraXmlWithoutTheNamedCameraIsRejected) {
+  const std::string xml = ::testing::TempDir() + "cam.xml";
+  std::ofstream(xml) << "<?xml version=\"1.0\"?>\n<root>\n  <camera>\n    <name>Other</name>\n"
+                        "    <image_width>640</image_width>\n    <image_height>480</image_height>\n"
+                        "    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n"
+                        "      <px>800</px>\n      <py>800</py>\n      <u0>320</u0>\n      <v0>240</v0>\n"
+                        "    </model>\n  </camera>\n</root>\n";
+  const std::string scene = "scene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.02}\npose: {desired: [0, 0, 1, 0, 0, 0]}\n";
+  std::string message;
+  try {
+    parseTask("camera: {xml: " + xml + ", name: Camera, width: 640, height: 480}\n" + scene, "t.yaml", ".");
+    FAIL() << "expected an error";
+  } catch (const ConfigError &error) {
+    EXPECT_EQ(error.key(), "camera.name");
+  }
+  const Task task = parseTask("camera: {xml: " + xml + ", name: Other, width: 640, height: 480}\n" + scene, "t.yaml", ".");
+  EXPECT_DOUBLE_EQ(task.camera.cam.get_px(), 800);
+}
