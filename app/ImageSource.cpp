@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <visp3/core/vpException.h>
 #include <visp3/io/vpImageIo.h>
 #include <visp3/io/vpVideoReader.h>
@@ -40,6 +42,47 @@ bool splitPattern(const std::string &name, Pattern &pattern) {
   pattern.prefix = name.substr(0, percent);
   pattern.suffix = name.substr(k + 1);
   return pattern.suffix.find('%') == std::string::npos;
+}
+
+/// Holds back what libraries print on stderr (libpng's "Read Error",
+/// GStreamer's warnings) while a frame is read: a bad frame becomes one
+/// error line that quotes them, a good one prints nothing.
+class StderrCapture {
+ public:
+  StderrCapture() {
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    saved_ = file_ ? ::dup(STDERR_FILENO) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(file_), STDERR_FILENO);
+  }
+  ~StderrCapture() { restore(); }
+  /// Restores stderr and returns the first non-empty line printed meanwhile.
+  std::string restore() {
+    if (saved_ < 0) return text_;
+    std::fflush(stderr);
+    std::cerr.flush();
+    ::dup2(saved_, STDERR_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+    std::rewind(file_);
+    char line[512];
+    while (text_.empty() && std::fgets(line, sizeof line, file_)) {
+      text_ = line;
+      while (!text_.empty() && std::isspace(static_cast<unsigned char>(text_.back()))) text_.pop_back();
+    }
+    std::fclose(file_);
+    file_ = nullptr;
+    return text_;
+  }
+
+ private:
+  std::FILE *file_ = nullptr;
+  int saved_ = -1;
+  std::string text_;
+};
+
+std::string withDetail(const std::string &message, const std::string &printed) {
+  return printed.empty() ? message : message + "; the library said: " + printed;
 }
 
 }  // namespace
@@ -122,6 +165,7 @@ void ImageSource::openVideo() {
   if (!fs::is_regular_file(options_.images)) throw ConfigError(options_.images, kKey, "no such video file");
   video_ = std::make_unique<Video>();
   auto &reader = video_->reader;
+  StderrCapture capture;
   try {
     reader.setFileName(options_.images);
     if (options_.first >= 0) reader.setFirstFrameIndex(options_.first);
@@ -131,8 +175,10 @@ void ImageSource::openVideo() {
     first_ = reader.getFirstFrameIndex();
     last_ = reader.getLastFrameIndex();
   } catch (const vpException &e) {
+    capture.restore();
     throw ConfigError(options_.images, kKey, "cannot read the video (" + e.getStringMessage() + ")");
   }
+  capture.restore();
   if (video_->first_frame.getSize() == 0) throw ConfigError(options_.images, kKey, "the video has no frame");
   next_ = first_;
 }
@@ -147,12 +193,16 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
       return true;
     }
     if (next_ > last_ || video_->reader.end()) return false;
+    StderrCapture capture;
     try {
       video_->reader.acquire(I);
     } catch (const vpException &e) {
+      const std::string printed = capture.restore();
       throw ConfigError(options_.images, kKey,
-                        "cannot read frame " + std::to_string(next_) + " (" + e.getStringMessage() + ")");
+                        withDetail("cannot read frame " + std::to_string(next_) + " (" + e.getStringMessage() + ")",
+                                   printed));
     }
+    capture.restore();
     if (I.getSize() == 0) return false;  // the container announced more frames than it holds
     index_ = next_;
     next_ += step_;
@@ -165,11 +215,14 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
   }
   if (next_ > last_) return false;
   const std::string file = fileOf(next_);
+  StderrCapture capture;
   try {
     vpImageIo::read(I, file);
   } catch (const vpException &e) {
-    throw ConfigError(file, "", "cannot read the image (" + e.getStringMessage() + ")");
+    const std::string printed = capture.restore();
+    throw ConfigError(file, "", withDetail("cannot read the image (" + e.getStringMessage() + ")", printed));
   }
+  capture.restore();
   if (I.getSize() == 0) throw ConfigError(file, "", "cannot read the image (empty)");
   index_ = next_;
   next_ += step_;

@@ -220,7 +220,7 @@ int runRecorded(const RunOptions &options) {
             record["iteration"] = k;
             record["frame"] = source.frameIndex();
             detected.push_back(record);
-            if (!options.quiet || record["mode"] == "auto")
+            if (!options.quiet)
               std::cerr << "primservo: frame " << source.frameIndex() << ": " << sceneKey(p) << " "
                         << primitiveTypeName(task.scene[p]) << (redetect ? " re-detected: " : " initialised: ")
                         << description << "\n";
