@@ -219,3 +219,22 @@ TEST(SimulateFrames, SavesAnnotatedFrames) {
   EXPECT_FALSE(std::filesystem::exists(out + "/frames/frame.0005.png"));
   EXPECT_EQ(readSummary(out)["iterations"], 20);
 }
+
+TEST(SimulateInteraction, CurrentAndMeanInteractionConvergeToo) {
+  for (const std::string task : {"cylinder", "sphere"}) {
+    for (const std::string mode : {"current", "mean"}) {
+      std::string yaml = readFile(shippedTask(task));
+      const auto at = yaml.find("interaction: desired");
+      ASSERT_NE(at, std::string::npos);
+      yaml.replace(at, std::string("interaction: desired").size(), "interaction: " + mode);
+      const std::string path = writeTask(task + "_" + mode, yaml);
+      const std::string out = ::testing::TempDir() + task + "_" + mode;
+      std::filesystem::remove_all(out);
+      const auto r = runPrimservo("simulate " + path + " --out " + out + " --iterations 240 -q");
+      ASSERT_EQ(r.status, 0) << task << " " << mode << ": " << r.err;
+      const auto summary = readSummary(out);
+      EXPECT_TRUE(summary["converged"].get<bool>()) << task << " " << mode;
+      EXPECT_LT(summary["final_err_norm"].get<double>(), 1e-3) << task << " " << mode;
+    }
+  }
+}
