@@ -85,7 +85,8 @@ void ServoSession::checkJump(const std::vector<double> &previous, const std::vec
     if (name.rfind("theta", 0) == 0) {
       limit = vpMath::rad(task_.tracker.max_jump_deg);
     } else if (name == "mu" || name.rfind("n", 0) == 0) {
-      limit = 0.5 * std::fabs(previous[i]);  // moments: relative
+      // moments: relative; n11 (0 for a circle) at the scale of n20 and n02 beside it
+      limit = 0.5 * (name == "n11" ? std::sqrt(std::fabs(previous[i - 1] * previous[i + 1])) : std::fabs(previous[i]));
     } else {
       limit = task_.tracker.max_jump_px / px;  // rho, x, y, xc, yc: normalised units
     }

@@ -201,10 +201,11 @@ inline FeatureErrors compareToTruth(const Csv &log, const std::vector<std::strin
     if (log.at(r, "tracked") != 1) continue;
     for (size_t i = 0; i < names.size(); ++i) {
       double e = log.at(r, "s_" + std::to_string(i)) - truth.at(k).at(i);
-      const std::string &name = names[i];
+      const std::string &full = names[i];
+      const std::string name = full.substr(full.find(':') == std::string::npos ? 0 : full.find(':') + 1);
       if (name.rfind("theta", 0) == 0) e = vpMath::deg(std::remainder(e, 2 * M_PI));
       else if (name.rfind("rho", 0) == 0 || name == "xc" || name == "yc" || name == "x" || name == "y") e *= px;
-      errors.worst[name] = std::max(errors.worst[name], std::fabs(e));
+      errors.worst[full] = std::max(errors.worst[full], std::fabs(e));
     }
   }
   return errors;
