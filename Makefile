@@ -14,7 +14,8 @@ setup:
 	@bash scripts/setup.sh
 
 build: setup
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).cmake.log 2>&1 || (cat $(BUILD).cmake.log; exit 1)
+	@mkdir -p $(BUILD)
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/cmake.log 2>&1 || (cat $(BUILD)/cmake.log; exit 1)
 	@cmake --build $(BUILD) -j $(JOBS)
 
 test: build
@@ -23,9 +24,13 @@ test: build
 test-cpp:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# pytest exits 5 when it collects no test: that is a failure here, not a pass.
+# pytest exits 5 when it collects no test: the project ships tests, so that
+# means something is broken (a moved folder, a bad pattern) and fails loudly.
 test-python:
-	PRIMSERVO=$(abspath $(PRIMSERVO)) MPLBACKEND=Agg $(VENV)/bin/python -m pytest -q tests/python
+	@PRIMSERVO=$(abspath $(PRIMSERVO)) MPLBACKEND=Agg $(VENV)/bin/python -m pytest -q tests/python; \
+	status=$$?; \
+	if [ $$status -eq 5 ]; then echo "make: pytest collected no test in tests/python"; exit 1; fi; \
+	exit $$status
 
 demo: build
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
@@ -34,4 +39,4 @@ bench: build
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:
-	rm -rf $(BUILD) $(BUILD).cmake.log out
+	rm -rf $(BUILD) out
