@@ -44,6 +44,8 @@ class ImageSource {
   /// Number of frames in the requested range (missing ones included).
   int count() const { return static_cast<int>((last_ - first_) / step_ + 1); }
   bool isVideo() const { return video_ != nullptr; }
+  long first() const { return first_; }  ///< first frame index of the range, as resolved
+  long last() const { return last_; }    ///< last frame index of the range, as resolved
   /// Indices of numbered frames that were missing and skipped (skip_missing).
   const std::vector<long> &skipped() const { return skipped_; }
 

@@ -152,7 +152,7 @@ int runRecorded(const RunOptions &options) {
         {"mode", "run"},
         {"task_file", options.task_path},
         {"images", options.images},
-        {"frames", {{"first", options.first}, {"last", options.last}, {"step", options.step}, {"read", frames_read}}},
+        {"frames", {{"first", source.first()}, {"last", source.last()}, {"step", options.step}, {"read", frames_read}}},
         {"iterations", iterations_done},
         {"feature_names", session.featureNames()},
         {"desired_features", session.s_d()},
