@@ -15,6 +15,8 @@
 
 #include "Cli.h"
 #include "Commands.h"
+#include "DesiredFeatures.h"
+#include "FeatureBlocks.h"
 #include "Progress.h"
 #include "Renderer.h"
 #include "RunLog.h"
@@ -65,8 +67,13 @@ int runSimulate(const SimulateOptions &options) {
 
   ServoSession session(task);
   session.setMotionKnown(true);
+  // The simulated world: the task's scene and camera unless render.scene /
+  // render.camera perturb them; the controller keeps the task's model.
   const CameraSpec &render_camera = task.render.camera ? *task.render.camera : task.camera;
-  Renderer renderer(task.scene, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
+  const std::vector<Primitive> &world = task.render.scene.empty() ? task.scene : task.render.scene;
+  Renderer renderer(world, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
+  FeatureStack truth = makeFeatureStack(world);
+  setDesiredFeatures(task, truth);  // only as the reference the ground truth is aligned with
 
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
@@ -129,8 +136,8 @@ int runSimulate(const SimulateOptions &options) {
       try {
         if (k == 0) {
           std::vector<TrackerSeed> seeds;
-          for (const auto &primitive : task.scene)
-            seeds.push_back(seedFromGeometry(primitive, cMo, task.camera.cam, render_camera.width, render_camera.height));
+          for (const auto &primitive : world)
+            seeds.push_back(seedFromGeometry(primitive, cMo, render_camera.cam, render_camera.width, render_camera.height));
           session.initTrackers(I, seeds);
         } else {
           session.track(I);
@@ -144,7 +151,7 @@ int runSimulate(const SimulateOptions &options) {
         row.s = session.s();
         row.s_d = session.s_d();
         row.err_norm = NAN;
-        row.ground_truth = session.groundTruth(cMo);
+        row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
         iterations_done = k + 1;
         robot.setVelocity(vpRobot::CAMERA_FRAME, v);
@@ -159,7 +166,7 @@ int runSimulate(const SimulateOptions &options) {
       row.s = session.s();
       row.s_d = session.s_d();
       for (int i = 0; i < 6; ++i) row.v[i] = v[i];
-      row.ground_truth = session.groundTruth(cMo);
+      row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
       if (!convergence_iteration && row.err_norm < task.control.convergence_threshold) convergence_iteration = k;
       final_err = row.err_norm;

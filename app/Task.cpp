@@ -281,10 +281,11 @@ TrackerSpec readTracker(const Reader &r) {
   return t;
 }
 
-RenderSpec readRender(const Reader &r, const std::string &base_dir) {
+RenderSpec readRender(const Reader &r) {
   RenderSpec spec;
   if (!r.node().IsDefined()) return spec;
-  r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera"});
+  r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera",
+              "scene"});
   auto &s = spec.settings;
   s.noise_sigma = r.get<double>("noise_sigma", s.noise_sigma);
   if (s.noise_sigma < 0) r.fail("noise_sigma", "must be >= 0");
@@ -294,8 +295,39 @@ RenderSpec readRender(const Reader &r, const std::string &base_dir) {
   s.background = r.get<double>("background", s.background);
   s.textured_background = r.get<bool>("textured_background", s.textured_background);
   s.light_gradient = r.get<double>("light_gradient", s.light_gradient);
-  if (r.has("camera")) spec.camera = readCamera(r.child("camera"), base_dir);
   return spec;
+}
+
+/// `base` with the keys of `overrides` replaced or added (render.camera, render.scene[k]).
+YAML::Node merged(const YAML::Node &base, const YAML::Node &overrides) {
+  YAML::Node result = YAML::Clone(base);
+  for (const auto &entry : overrides) result[entry.first.as<std::string>()] = YAML::Clone(entry.second);
+  return result;
+}
+
+/// The renderer's camera and scene where the task file perturbs them
+/// (render.camera, render.scene[k]: key by key over camera and scene[k]), so
+/// that the controller's model and the simulated world can differ.
+void readRenderOverrides(const YAML::Node &root, Task &task, const std::string &base_dir) {
+  const YAML::Node render = root["render"];
+  if (!render.IsDefined() || !render.IsMap()) return;
+  if (render["camera"].IsDefined()) {
+    if (!render["camera"].IsMap()) throw ConfigError(task.source, "render.camera", "expected a map of camera keys");
+    task.render.camera = readCamera(Reader(merged(root["camera"], render["camera"]), "render.camera", task.source), base_dir);
+  }
+  if (render["scene"].IsDefined()) {
+    const YAML::Node overrides = render["scene"];
+    if (!overrides.IsSequence() || overrides.size() != task.scene.size())
+      throw ConfigError(task.source, "render.scene",
+                        "expected a list of " + std::to_string(task.scene.size()) + " maps, one per primitive of scene");
+    task.render.scene.clear();
+    for (size_t k = 0; k < overrides.size(); ++k) {
+      const std::string key = "render.scene[" + std::to_string(k) + "]";
+      if (!overrides[k].IsMap() && !overrides[k].IsNull()) throw ConfigError(task.source, key, "expected a map");
+      const YAML::Node node = overrides[k].IsNull() ? root["scene"][k] : merged(root["scene"][k], overrides[k]);
+      task.render.scene.push_back(readPrimitive(Reader(node, key, task.source)));
+    }
+  }
 }
 
 double distanceToLine(const vpColVector &p, const Vec3 &point, const Vec3 &axis) {
@@ -368,7 +400,8 @@ Task parseTask(const std::string &yaml_text, const std::string &source, const st
   task.control = readControl(r.child("control"));
   task.secondary = readSecondary(r.child("secondary"), task.source);
   task.tracker = readTracker(r.child("tracker"));
-  task.render = readRender(r.child("render"), base_dir);
+  task.render = readRender(r.child("render"));
+  readRenderOverrides(root, task, base_dir);
   if (r.has("desired_features")) task.desired_features = r.get<std::vector<double>>("desired_features");
   if (r.has("desired_depth")) task.desired_depth = r.positive("desired_depth");
   if (!task.cdMo && !task.desired_features)

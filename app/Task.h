@@ -59,6 +59,7 @@ struct TrackerSpec {
 struct RenderSpec {
   RenderSettings settings;
   std::optional<CameraSpec> camera;  ///< the renderer's camera when it differs from the controller's
+  std::vector<Primitive> scene;      ///< the rendered (true) scene when it differs; empty: the task's scene
 };
 
 struct Task {

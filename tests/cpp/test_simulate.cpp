@@ -50,26 +50,33 @@ Log readLog(const std::string &dir) {
 nlohmann::json readSummary(const std::string &dir) { return nlohmann::json::parse(readFile(dir + "/summary.json")); }
 
 /// Runs a shipped task once and keeps its output. ctest runs every test in a
-/// process of its own, so a run is reused when its summary is newer than this
-/// test binary and the task file.
+/// process of its own (two at a time), so a finished run is shared through a
+/// cache folder that is only ever replaced whole (rename), and is reused when
+/// it is newer than this test binary and the task file.
 const std::string &simulated(const std::string &task) {
   static std::map<std::string, std::string> done;
   auto it = done.find(task);
   if (it != done.end()) return it->second;
-  const std::string out = ::testing::TempDir() + "simulate_" + task + "_" + std::to_string(::getuid());
-  const auto summary = std::filesystem::path(out) / "summary.json";
-  std::error_code error;
-  const auto summary_time = std::filesystem::last_write_time(summary, error);
-  if (!error && summary_time > std::filesystem::last_write_time("/proc/self/exe") &&
-      summary_time > std::filesystem::last_write_time(shippedTask(task)))
-    return done[task] = out;
-  std::filesystem::remove_all(out);
+  const std::string key = std::to_string(std::hash<std::string>{}(std::string(PRIMSERVO_EXECUTABLE)));
+  const std::string cache = ::testing::TempDir() + "primservo_simulate_" + task + "_" + key;
+  auto fresh = [&](const std::string &dir) {
+    std::error_code error;
+    const auto t = std::filesystem::last_write_time(std::filesystem::path(dir) / "summary.json", error);
+    return !error && t > std::filesystem::last_write_time("/proc/self/exe") &&
+           t > std::filesystem::last_write_time(shippedTask(task));
+  };
+  if (fresh(cache)) return done[task] = cache;
+  const std::string mine = cache + ".run" + std::to_string(::getpid());
+  std::filesystem::remove_all(mine);
   SimulateOptions options;
   options.task_path = shippedTask(task);
-  options.out_dir = out;
+  options.out_dir = mine;
   options.quiet = true;
   EXPECT_EQ(runSimulate(options), 0);
-  return done[task] = out;
+  std::error_code error;
+  if (!fresh(cache)) std::filesystem::remove_all(cache, error);  // stale: nobody reads it
+  std::filesystem::rename(mine, cache, error);
+  return done[task] = error ? mine : cache;
 }
 
 double maxOver(const Log &log, int from, int to, const std::function<double(size_t)> &f) {
@@ -237,4 +244,27 @@ TEST(SimulateInteraction, CurrentAndMeanInteractionConvergeToo) {
       EXPECT_LT(summary["final_err_norm"].get<double>(), 1e-3) << task << " " << mode;
     }
   }
+}
+
+TEST(SimulateModelError, RadiusErrorMovesTheFinalDistanceAsGeometryPredicts) {
+  // The controller believes r = 1.8 cm; the world's sphere has r = 2 cm. The
+  // loop regulates the image, so the camera stops where the true sphere looks
+  // like the desired one: at z_d · r_true / r_model from its centre.
+  const std::string path = writeTask(
+      "radius_error", "camera: {px: 800, py: 800, u0: 320, v0: 240}\n"
+                      "scene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n"
+                      "pose: {desired: [0, 0, 0.5, 0, 0, 0], initial: [0.03, -0.02, 0.6, 4, -6, 8]}\n"
+                      "control: {lambda: 1.0, iterations: 250}\n"
+                      "render: {noise_sigma: 1.0, scene: [{radius: 0.02}]}\n");
+  const std::string out = ::testing::TempDir() + "radius_error";
+  std::filesystem::remove_all(out);
+  const auto r = runPrimservo("simulate " + path + " --out " + out + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Log log = readLog(out);
+  const size_t last = log.rows.size() - 1;
+  const double distance = std::sqrt(std::pow(log.at(last, "cam_tx"), 2) + std::pow(log.at(last, "cam_ty"), 2) +
+                                    std::pow(log.at(last, "cam_tz"), 2));
+  EXPECT_NEAR(distance, 0.5 * 0.02 / 0.018, 3e-3);
+  // The ground truth is the true sphere's: the tracked features still follow it.
+  EXPECT_LT(std::fabs(log.at(last, "s_2") / log.at(last, "gt_2") - 1), 0.02);
 }

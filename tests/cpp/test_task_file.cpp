@@ -133,3 +133,23 @@ TEST(TaskFile, CameraXmlWithoutTheNamedCameraIsRejected) {
   const Task task = parseTask("camera: {xml: " + xml + ", name: Other, width: 640, height: 480}\n" + scene, "t.yaml", ".");
   EXPECT_DOUBLE_EQ(task.camera.cam.get_px(), 800);
 }
+
+TEST(TaskFile, RenderOverridesPerturbTheWorldKeyByKey) {
+  const Task task = parseTask(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                                        "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\n"
+                                        "render: {camera: {px: 840}, scene: [{radius: 0.02}]}\n"),
+                              "t.yaml", ".");
+  ASSERT_TRUE(task.render.camera);
+  EXPECT_DOUBLE_EQ(task.render.camera->cam.get_px(), 840);
+  EXPECT_DOUBLE_EQ(task.render.camera->cam.get_py(), 800);  // the other keys are the task camera's
+  EXPECT_DOUBLE_EQ(task.render.camera->cam.get_u0(), 320);
+  ASSERT_EQ(task.render.scene.size(), 1u);
+  EXPECT_DOUBLE_EQ(std::get<SpherePrimitive>(task.render.scene[0]).radius, 0.02);
+  EXPECT_DOUBLE_EQ(std::get<SpherePrimitive>(task.scene[0]).radius, 0.018);  // the controller's model is kept
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                               "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\nrender: {scene: [{radius: -1}]}\n")),
+            "render.scene[0].radius");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                               "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\nrender: {scene: [{}, {}]}\n")),
+            "render.scene");
+}
