@@ -140,17 +140,44 @@ def paper_sphere(log, task):
     return out
 
 
-EXPECTATIONS = {"paper-cylinder": paper_cylinder, "paper-sphere": paper_sphere}
+def tracking(log, task):
+    """Tracked features against the ground truth, whatever the primitives: lines
+    within 0.5 px in ρ and 0.2° in θ, ellipse centres within 0.5 px, μ within 2 %."""
+    if log.gt is None:
+        return [Result("tracked vs ground truth", "gt_* columns", "absent", False)]
+    px = task.camera.px
+    names = task.feature_names()
+    out = []
+    if any(n.split(":")[-1].startswith("rho") for n in names):
+        out += tracking_lines(log, names, px)
+    rows = np.ones(len(log), bool) if not log.has("tracked") else log.col("tracked") > 0.5
+    s, gt = log.s[rows], log.gt[rows]
+    for i, n in enumerate(names):
+        prefix, base = (n.rsplit(":", 1) + [""])[:2] if ":" in n else ("", n)
+        label = f"{prefix}:" if prefix else ""
+        if base == "xc" and i + 2 < len(names):
+            dc = float(np.max(np.hypot(s[:, i] - gt[:, i], s[:, i + 1] - gt[:, i + 1])) * px)
+            dmu = float(np.max(np.abs(s[:, i + 2] - gt[:, i + 2]) / np.abs(gt[:, i + 2])))
+            out.append(Result(f"tracking: {label}centre", "< 0.5 px", _fmt(dc, " px"), dc < 0.5))
+            out.append(Result(f"tracking: {label}μ", "within 2 %", _fmt(100 * dmu, " %"), dmu < 0.02))
+    return out
+
+
+EXPECTATIONS = {"paper-cylinder": paper_cylinder, "paper-sphere": paper_sphere, "tracking": tracking}
 
 
 def evaluate(log, task, expect=None, returncode=0, stderr=""):
-    """All results for a run's log (generic checks, then the named expectation set)."""
+    """All results for a run's log: generic checks, then the named expectation
+    set, or the tracking accuracy when the log has ground truth and no set is named."""
     res = generic_checks(log, returncode, stderr)
+    if expect and expect not in EXPECTATIONS:
+        raise ValueError(f"--expect: unknown set '{expect}' (expected one of {', '.join(EXPECTATIONS)})")
+    if not len(log):
+        return res
     if expect:
-        if expect not in EXPECTATIONS:
-            raise ValueError(f"--expect: unknown set '{expect}' (expected one of {', '.join(EXPECTATIONS)})")
-        if len(log):
-            res += EXPECTATIONS[expect](log, task)
+        res += EXPECTATIONS[expect](log, task)
+    elif log.gt is not None:
+        res += tracking(log, task)
     return res
 
 

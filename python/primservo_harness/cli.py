@@ -77,7 +77,8 @@ def build_parser():
 
     c = sub.add_parser("check", help="run primservo and check its log against expectations")
     c.add_argument("task")
-    c.add_argument("--expect", choices=["paper-cylinder", "paper-sphere"], default=None)
+    c.add_argument("--expect", choices=["paper-cylinder", "paper-sphere", "tracking"], default=None,
+                   help="expectation set (default: the tracking accuracy when there is ground truth)")
     c.add_argument("--out", default=None, help="run folder (default out/check/<name>)")
     c.add_argument("--primservo", default=None, help="executable (default $PRIMSERVO, then PATH)")
     c.add_argument("--mode", choices=["simulate", "run"], default="simulate")

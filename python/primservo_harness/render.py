@@ -26,7 +26,7 @@ from .oracle.se3 import transform_direction, transform_point
 class RenderSettings:
     background: float = 60.0
     albedo: float = 200.0
-    ambient: float = 0.35
+    ambient: float = 0.6                # keeps limbs at grazing light 60 grey levels above the background
     light: tuple = (-0.4, -0.5, -1.0)   # direction from the scene towards the light (camera frame)
     noise_sigma: float = 0.0
     blur_sigma: float = 0.0

@@ -38,3 +38,43 @@ def test_shipped_tasks_load_and_linkage_cli(task_path):
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert '"rank"' in res.stdout
+
+
+SEQUENCE_SPEC = """
+name: {name}
+camera: {{px: 800, py: 800, u0: 320, v0: 240, width: 640, height: 480}}
+scene:
+  - {primitive}
+pose:
+  desired: {desired}
+  initial: {initial}
+control: {{lambda: 0.5, dt: 0.04}}
+trajectory:
+  segments:
+    - {{type: approach, frames: 30, to: {desired}}}
+    - {{type: orbit, frames: 30, axis: [0, 1, 0], center: [0, 0, 0], angle: 10}}
+render: {{noise_sigma: 5.0, blur_sigma: 0.8, light_gradient: 30, seed: 3}}
+"""
+
+
+@pytest.mark.parametrize("name,primitive,desired,initial", [
+    ("cylinder-seq", "{type: cylinder, axis: [0, 1, 0], point: [0, 0, 0], radius: 0.04, length: 2.0}",
+     "[0, 0, 1, 0, 0, 0]", "[0.06, 0.02, 1.2, 3, 6, 5]"),
+    ("sphere-seq", "{type: sphere, center: [0, 0, 0], radius: 0.03}",
+     "[0, 0, 0.5, 0, 0, 0]", "[0.03, -0.02, 0.6, 3, -4, 5]"),
+])
+def test_run_recovers_the_ground_truth_of_generated_sequences(primservo_exe, tmp_path, name, primitive, desired, initial):
+    """Two implementations that share nothing: the harness renders a sequence with its own
+    geometry, `primservo run` tracks it, and the tracked features match the harness's truth."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SEQUENCE_SPEC.format(name=name, primitive=primitive, desired=desired, initial=initial))
+    seq = tmp_path / "seq"
+    gen = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "generate", str(spec), "--out", str(seq)],
+                         capture_output=True, text=True)
+    assert gen.returncode == 0, gen.stderr
+    res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "check", str(seq / "task.yaml"), "--mode", "run",
+                          "--images", str(seq / "image.%04d.png"), "--ground-truth", str(seq / "ground_truth.csv"),
+                          "--primservo", str(primservo_exe), "--out", str(tmp_path / "run")],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "tracking:" in res.stdout and "FAIL" not in res.stdout

@@ -117,3 +117,19 @@ def test_real_primservo_reproduces_the_paper(primservo_exe, repo, tmp_path, task
         pytest.fail(f"{path} is missing")
     res, _ = C.check(path, expect, tmp_path / task, primservo=primservo_exe)
     assert all(r.passed for r in res), C.format_table(res)
+
+
+def test_tracking_is_checked_by_default_when_there_is_ground_truth(tmp_path):
+    task, run = oracle_run("paper_sphere", tmp_path / "run")
+    res = by_name(C.evaluate(L.read_run(run), task))  # no --expect: tracking accuracy
+    assert res["tracking: centre"].passed and res["tracking: μ"].passed
+
+    def spoil(r):
+        if int(r["iter"]) == 40:
+            r["s_2"] = str(float(r["gt_2"]) * 1.03)  # μ 3 % off in one frame
+        return r
+
+    edit_log(run, spoil)
+    res = by_name(C.evaluate(L.read_run(run), task, "tracking"))
+    assert not res["tracking: μ"].passed
+    assert res["tracking: centre"].passed
