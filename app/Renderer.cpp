@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -410,19 +411,43 @@ void Renderer::applyBlur() {
 /// Adds Gaussian noise drawn from the renderer's mt19937 by Marsaglia's polar
 /// method, two values per accepted pair (std::normal_distribution is about
 /// twice as slow, and a frame needs width * height values).
+namespace {
+
+/// Φ⁻¹((k + ½)/n) for k = 0 … n−1: drawing a level uniformly gives a
+/// Gaussian sample quantised to 1/n in probability, far finer than the grey
+/// levels the image is rounded to, at the cost of a table lookup.
+std::vector<float> gaussianQuantiles(int n) {
+  std::vector<float> table(n);
+  for (int k = 0; k < n; ++k) {
+    const double p = (k + 0.5) / n;
+    double x = 0;
+    for (int it = 0; it < 50; ++it) {  // Newton on Φ(x) = p
+      const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
+      const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI);
+      const double step = (cdf - p) / pdf;
+      x -= step;
+      if (std::fabs(step) < 1e-12) break;
+    }
+    table[k] = float(x);
+  }
+  return table;
+}
+
+constexpr int kQuantileBits = 12;
+
+}  // namespace
+
 void Renderer::applyNoise() {
   if (settings_.noise_sigma <= 0.0) return;
+  if (gaussian_quantiles_.empty()) gaussian_quantiles_ = gaussianQuantiles(1 << kQuantileBits);
   const float sigma = float(settings_.noise_sigma);
-  constexpr float kToUnit = 2.0f / 4294967296.0f;  // 32-bit integer to [0, 2)
-  std::size_t k = 0;
+  constexpr std::uint64_t kMask = (1u << kQuantileBits) - 1;
+  constexpr int kPerDraw = 64 / kQuantileBits;  // five 12-bit levels per 64-bit draw
   const std::size_t n = frame_.size();
-  while (k < n) {
-    const float a = float(noise_engine_()) * kToUnit - 1.0f, b = float(noise_engine_()) * kToUnit - 1.0f;
-    const float s = a * a + b * b;
-    if (s >= 1.0f || s == 0.0f) continue;
-    const float scale = sigma * std::sqrt(-2.0f * std::log(s) / s);
-    frame_[k++] += a * scale;
-    if (k < n) frame_[k++] += b * scale;
+  for (std::size_t k = 0; k < n;) {
+    std::uint64_t bits = noise_engine_();
+    for (int d = 0; d < kPerDraw && k < n; ++d, bits >>= kQuantileBits)
+      frame_[k++] += sigma * gaussian_quantiles_[bits & kMask];
   }
 }
 

@@ -110,7 +110,8 @@ class Renderer {
   vpCameraParameters cam_;
   unsigned width_, height_;
   RenderSettings settings_;
-  std::mt19937 noise_engine_;
+  std::mt19937_64 noise_engine_;
+  std::vector<float> gaussian_quantiles_;  ///< Φ⁻¹ at 4096 equally likely levels
 
   // Per-frame data: the scene in the camera frame.
   std::vector<CylinderInView> cylinders_;
