@@ -43,6 +43,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
     }
   }
   schedule_.setWeights(projector);
+  if (task.control.target_motion) estimator_.emplace(*task.control.target_motion);
   for (const auto &primitive : task.scene) {
     try {
       trackers_.push_back(makeTracker(primitive, task.tracker, task.camera.cam));
@@ -61,6 +62,7 @@ void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vect
 void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed) {
   trackers_.at(primitive)->init(I, seed);
   predicted_.clear();
+  if (estimator_) estimator_->reset();  // e1 jumps across a re-detection: start the estimate again
 }
 
 void ServoSession::track(const vpImage<unsigned char> &I) {
@@ -100,13 +102,21 @@ void ServoSession::checkJump(const std::vector<double> &previous, const std::vec
 }
 
 vpColVector ServoSession::control(int iteration) {
-  if (schedule_.empty()) return function_.computeControlLaw();
+  const vpColVector &e1 = function_.computeE1();
+  const vpColVector *de1_dt = nullptr;
+  if (estimator_) {
+    const vpColVector camera_rate = camera_rate_.getRows() == e1.getRows() ? camera_rate_ : vpColVector(e1.getRows(), 0.0);
+    estimator_->update(e1, camera_rate, task_.control.dt);
+    de1_dt = &estimator_->rate();
+  }
+  if (schedule_.empty()) return function_.controlLaw(nullptr, de1_dt);
   const SecondaryTerms terms = schedule_.terms(iteration, task_.control.dt);
-  return function_.computeControlLaw(&terms);
+  return function_.controlLaw(&terms, de1_dt);
 }
 
 void ServoSession::applied(int iteration, const vpColVector &v) {
   schedule_.advance(iteration, v, task_.control.dt);
+  if (estimator_) camera_rate_ = function_.e1RateFromCamera(v);
   if (!motion_known_) return;
   // First-order prediction of the next features: s + L T_c dt (eq. 3).
   const vpColVector s_dot = function_.L() * v;

@@ -15,6 +15,7 @@
 #include "Task.h"
 #include "Tracking.h"
 #include "visp_ext/Linkage.h"
+#include "visp_ext/TargetMotionEstimator.h"
 #include "visp_ext/TaskFunction.h"
 #include "visp_ext/TrajectoryTracking.h"
 
@@ -53,6 +54,8 @@ class ServoSession {
   std::vector<double> groundTruth(const vpHomogeneousMatrix &cMo) { return features_.fromGeometry(cMo); }
   const LinkageAnalysis &linkage() const { return linkage_; }
   std::string phase(int iteration) const { return schedule_.phase(iteration); }
+  /// ∂ê1/∂t used by the last control() (empty without target-motion estimation).
+  vpColVector targetMotionEstimate() const { return estimator_ ? estimator_->rate() : vpColVector(); }
   void draw(vpImage<vpRGBa> &I) const;
 
  private:
@@ -66,6 +69,8 @@ class ServoSession {
   std::vector<std::unique_ptr<PrimitiveTracker>> trackers_;
   bool motion_known_ = false;
   std::vector<double> predicted_;  ///< s expected at the next image (simulate)
+  std::optional<TargetMotionEstimator> estimator_;
+  vpColVector camera_rate_;  ///< W L⁺ L T_c of the velocity last applied
 };
 
 }  // namespace primservo

@@ -122,7 +122,8 @@ int runSimulate(const SimulateOptions &options) {
   try {
     vpImage<unsigned char> I;
     for (int k = 0; k < task.control.iterations; ++k) {
-      const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
+      vpHomogeneousMatrix cMo = robot.getPosition().inverse();  // cMw: the world is the object's frame at k = 0
+      if (task.target && k >= task.target->from) cMo = cMo * task.target->wMo((k - task.target->from) * task.control.dt);
       auto start = Clock::now();
       renderer.render(cMo, I);
       render_times.add(microsecondsSince(start));

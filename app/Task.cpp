@@ -223,7 +223,7 @@ vpHomogeneousMatrix readPose(const Reader &r, const std::string &key) {
 ControlSpec readControl(const Reader &r) {
   ControlSpec c;
   if (!r.node().IsDefined()) return c;
-  r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W"});
+  r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W", "target_motion"});
   c.lambda = r.positive("lambda", c.lambda);
   const std::string interaction = r.get<std::string>("interaction", "desired");
   if (interaction == "desired") c.interaction = InteractionMode::Desired;
@@ -244,7 +244,33 @@ ControlSpec readControl(const Reader &r) {
     }
     c.W = W;
   }
+  if (r.has("target_motion")) {
+    const Reader f = r.child("target_motion");
+    f.onlyKeys({"alpha", "beta", "gamma"});
+    AlphaBetaGamma gains;
+    gains.alpha = f.positive("alpha", gains.alpha);
+    if (gains.alpha > 1) f.fail("alpha", "must be in (0, 1]");
+    gains.beta = f.get<double>("beta", gains.beta);
+    if (gains.beta < 0) f.fail("beta", "must be >= 0");
+    gains.gamma = f.get<double>("gamma", gains.gamma);
+    if (gains.gamma < 0) f.fail("gamma", "must be >= 0");
+    c.target_motion = gains;
+  }
   return c;
+}
+
+std::optional<TargetMotion> readTarget(const Reader &r) {
+  if (!r.node().IsDefined()) return std::nullopt;
+  r.onlyKeys({"velocity", "angular_velocity", "from"});
+  TargetMotion m;
+  if (r.has("velocity")) m.velocity = r.point("velocity");
+  if (r.has("angular_velocity")) {
+    const Vec3 w = r.point("angular_velocity");
+    for (int i = 0; i < 3; ++i) m.angular_velocity[i] = w[i] * kDegree;
+  }
+  m.from = r.get<int>("from", 0);
+  if (m.from < 0) r.fail("from", "must be >= 0");
+  return m;
 }
 
 std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string &source) {
@@ -362,6 +388,12 @@ void checkCameraOutsideSolids(const Task &task, const vpHomogeneousMatrix &cMo, 
 
 }  // namespace
 
+vpHomogeneousMatrix TargetMotion::wMo(double t) const {
+  return vpHomogeneousMatrix(
+      vpTranslationVector(velocity[0] * t, velocity[1] * t, velocity[2] * t),
+      vpThetaUVector(angular_velocity[0] * t, angular_velocity[1] * t, angular_velocity[2] * t));
+}
+
 vpHomogeneousMatrix poseFromVector(const std::vector<double> &p) {
   return vpHomogeneousMatrix(vpTranslationVector(p[0], p[1], p[2]),
                              vpThetaUVector(p[3] * kDegree, p[4] * kDegree, p[5] * kDegree));
@@ -378,7 +410,7 @@ Task parseTask(const std::string &yaml_text, const std::string &source, const st
   task.source = source;
   if (!root.IsMap()) throw ConfigError(source, "", "expected a map of keys at the top level");
   Reader r(root, "", task.source);
-  r.onlyKeys({"name", "camera", "scene", "pose", "control", "secondary", "tracker", "render",
+  r.onlyKeys({"name", "camera", "scene", "pose", "control", "secondary", "tracker", "render", "target",
               "desired_features", "desired_depth"});
   task.name = r.get<std::string>("name", std::filesystem::path(source).stem().string());
   if (!r.has("camera")) r.fail("camera", "missing key");
@@ -400,6 +432,7 @@ Task parseTask(const std::string &yaml_text, const std::string &source, const st
   task.control = readControl(r.child("control"));
   task.secondary = readSecondary(r.child("secondary"), task.source);
   task.tracker = readTracker(r.child("tracker"));
+  task.target = readTarget(r.child("target"));
   task.render = readRender(r.child("render"));
   readRenderOverrides(root, task, base_dir);
   if (r.has("desired_features")) task.desired_features = r.get<std::vector<double>>("desired_features");

@@ -14,6 +14,7 @@
 
 #include "Renderer.h"
 #include "Scene.h"
+#include "visp_ext/TargetMotionEstimator.h"
 #include "visp_ext/TaskFunction.h"
 #include "visp_ext/TrajectoryTracking.h"
 
@@ -44,6 +45,17 @@ struct ControlSpec {
   int iterations = 300;
   double convergence_threshold = 1e-3;  ///< ‖s − s_d‖ under which the task has converged
   std::optional<vpMatrix> W;            ///< user W (eq. 10); default W = L
+  std::optional<AlphaBetaGamma> target_motion;  ///< estimate ∂e1/∂t (eq. 12–13) with this filter
+};
+
+/// simulate: the object moves in the world (the object frame at iteration 0)
+/// with a constant velocity from iteration `from` on.
+struct TargetMotion {
+  Vec3 velocity{0, 0, 0};          ///< m/s, world frame
+  Vec3 angular_velocity{0, 0, 0};  ///< rad/s (degrees/s in the file), about the object's origin, world axes
+  int from = 0;
+  /// wMo at time t (s) after `from`.
+  vpHomogeneousMatrix wMo(double t) const;
 };
 
 struct TrackerSpec {
@@ -73,6 +85,7 @@ struct Task {
   std::vector<TrajectorySegment> secondary;
   TrackerSpec tracker;
   RenderSpec render;
+  std::optional<TargetMotion> target;                   ///< simulate: a moving target
   std::optional<std::vector<double>> desired_features;  ///< s_d given in the image
   std::optional<double> desired_depth;                  ///< depth for L at s_d then
 };

@@ -268,3 +268,31 @@ TEST(SimulateModelError, RadiusErrorMovesTheFinalDistanceAsGeometryPredicts) {
   // The ground truth is the true sphere's: the tracked features still follow it.
   EXPECT_LT(std::fabs(log.at(last, "s_2") / log.at(last, "gt_2") - 1), 0.02);
 }
+
+TEST(SimulateMovingTarget, EstimatingTargetMotionRemovesTheTrackingLag) {
+  // A sphere drifting at (2, 1, 0) cm/s: the proportional law alone lags
+  // behind it (‖s − s_d‖ ≈ rate/λ); with ∂ê1/∂t from the α-β filter the lag goes.
+  auto steady_error = [](bool estimate) {
+    const std::string name = estimate ? "moving_estimated" : "moving_plain";
+    const std::string path = writeTask(
+        name, std::string("camera: {px: 800, py: 800, u0: 320, v0: 240}\n"
+                          "scene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.03}\n"
+                          "pose: {desired: [0, 0, 0.5, 0, 0, 0], initial: [0, 0, 0.5, 0, 0, 0]}\n"
+                          "control: {lambda: 1.0, iterations: 250") +
+                  (estimate ? ", target_motion: {alpha: 0.5, beta: 0.1}" : "") +
+                  "}\ntarget: {velocity: [0.02, 0.01, 0], from: 20}\nrender: {noise_sigma: 2.0}\n");
+    const std::string out = ::testing::TempDir() + name;
+    std::filesystem::remove_all(out);
+    const auto r = runPrimservo("simulate " + path + " --out " + out + " -q");
+    EXPECT_EQ(r.status, 0) << r.err;
+    const Log log = readLog(out);
+    double worst = 0;
+    for (size_t k = 150; k < log.rows.size(); ++k) worst = std::max(worst, log.at(k, "err_norm"));
+    return worst;
+  };
+  const double plain = steady_error(false), estimated = steady_error(true);
+  // rate/λ: the image of the sphere moves at |v|/z_d = 0.045 per second.
+  EXPECT_NEAR(plain, std::hypot(0.02, 0.01) / 0.5, 0.01);
+  EXPECT_LT(estimated, 1e-3);
+  EXPECT_LT(estimated, plain / 20);
+}

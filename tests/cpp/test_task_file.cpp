@@ -153,3 +153,24 @@ TEST(TaskFile, RenderOverridesPerturbTheWorldKeyByKey) {
                                "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\nrender: {scene: [{}, {}]}\n")),
             "render.scene");
 }
+
+TEST(TaskFile, TargetMotionKeys) {
+  const Task task = parseTask(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                                        "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\n"
+                                        "control: {target_motion: {alpha: 0.4, beta: 0.05}}\n"
+                                        "target: {velocity: [0.01, 0, 0], angular_velocity: [0, 0, 90], from: 5}\n"),
+                              "t.yaml", ".");
+  ASSERT_TRUE(task.control.target_motion);
+  EXPECT_DOUBLE_EQ(task.control.target_motion->alpha, 0.4);
+  ASSERT_TRUE(task.target);
+  EXPECT_EQ(task.target->from, 5);
+  const vpHomogeneousMatrix wMo = task.target->wMo(1.0);  // 1 s: 1 cm along x, 90° about z
+  EXPECT_NEAR(wMo[0][3], 0.01, 1e-12);
+  EXPECT_NEAR(wMo[1][0], 1.0, 1e-12);
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                               "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\ncontrol: {target_motion: {alpha: 2}}\n")),
+            "control.target_motion.alpha");
+  EXPECT_EQ(errorKey(withScene("  - {type: sphere, center: [0, 0, 0], radius: 0.018}\n",
+                               "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\ntarget: {speed: 1}\n")),
+            "target.speed");
+}

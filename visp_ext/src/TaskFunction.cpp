@@ -94,14 +94,27 @@ vpMatrix TaskFunction::freeMotionProjector() {
   return identity6() - W.pseudoInverse(kSingularThreshold) * W;
 }
 
-vpColVector TaskFunction::computeControlLaw(const SecondaryTerms *secondary,
-                                            const vpColVector *de1_dt) {
+const vpColVector &TaskFunction::computeE1() {
   L_ = interactionMatrix();
   error_ = servo_.computeError();
   Lpinv_ = L_.pseudoInverse(kSingularThreshold);
   computeW();
-
   e1_ = W_ * (Lpinv_ * error_);  // eq. (9)
+  return e1_;
+}
+
+vpColVector TaskFunction::e1RateFromCamera(const vpColVector &v) const {
+  // ė1 = W L⁺ ṡ with ṡ = L T_c (eq. 3) for a motionless target.
+  return W_ * (Lpinv_ * (L_ * v));
+}
+
+vpColVector TaskFunction::computeControlLaw(const SecondaryTerms *secondary,
+                                            const vpColVector *de1_dt) {
+  computeE1();
+  return controlLaw(secondary, de1_dt);
+}
+
+vpColVector TaskFunction::controlLaw(const SecondaryTerms *secondary, const vpColVector *de1_dt) {
   e_ = Wpinv_ * e1_;              // eq. (11), vision part
   vpColVector de_dt(6, 0.0);      // eq. (13)
   if (de1_dt) de_dt += Wpinv_ * (*de1_dt);

@@ -62,6 +62,15 @@ class TaskFunction {
   vpColVector computeControlLaw(const SecondaryTerms *secondary = nullptr,
                                 const vpColVector *de1_dt = nullptr);
 
+  /// The two halves of computeControlLaw(): e1 (eq. 9) from the current
+  /// features, then T_c from it — so that ∂ê1/∂t can be estimated from e1 in between.
+  const vpColVector &computeE1();
+  vpColVector controlLaw(const SecondaryTerms *secondary = nullptr, const vpColVector *de1_dt = nullptr);
+
+  /// The rate of e1 a camera velocity v causes on a motionless target,
+  /// W L⁺ L v, with the matrices of the last computeE1().
+  vpColVector e1RateFromCamera(const vpColVector &v) const;
+
   /// Projector I − W⁺W onto the motions the vision task leaves free, at s_d
   /// (constant for a user W; for W = L at s_d it is I − L⁺L).
   vpMatrix freeMotionProjector();
