@@ -157,5 +157,9 @@ def segments_from_velocity(log, jump=0.01, min_len=10):
 
 
 def segments(log, task_raw=None):
-    """Secondary segments: summary.json's task copy, else the task file, else from v."""
-    return segments_from_summary(log.summary) or segments_from_task(task_raw) or segments_from_velocity(log)
+    """Secondary segments: primservo's summary.json (its ``secondary`` list is
+    authoritative, even empty), else a task copy in it, else the task file, else from v."""
+    summary = log.summary if isinstance(log.summary, dict) else {}
+    if isinstance(summary.get("secondary"), list):
+        return [(s.get("axis", "vx"), float(s["velocity"]), int(s["from"]), int(s["to"])) for s in summary["secondary"]]
+    return segments_from_summary(summary) or segments_from_task(task_raw) or segments_from_velocity(log)

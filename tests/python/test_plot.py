@@ -52,3 +52,14 @@ def test_plot_cli(tmp_path):
     res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "plot", str(tmp_path / "none")],
                          capture_output=True, text=True)
     assert res.returncode == 2 and "not a directory" in res.stderr
+
+
+def test_segments_come_from_primservo_summary_even_when_empty(tmp_path):
+    """primservo's summary.json lists the secondary segments; an empty list means none,
+    so a run whose velocity happens to be steady is not shaded as a secondary task."""
+    from primservo_harness import logs as L
+    task, run = oracle_run("paper_cylinder", tmp_path / "run")
+    edit_summary(run, secondary=[])
+    assert L.segments(L.read_run(run)) == []
+    edit_summary(run, secondary=[{"axis": "vx", "velocity": 0.05, "from": 200, "to": 380}])
+    assert L.segments(L.read_run(run)) == [("vx", 0.05, 200, 380)]
