@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include <opencv2/imgproc.hpp>
+
+#include "ImageGeometry.h"
 #include <visp3/core/vpImageConvert.h>
 
 namespace primservo {
@@ -35,28 +37,6 @@ std::string format(const char *fmt, double a, double b, double c, double d) {
   char text[128];
   std::snprintf(text, sizeof text, fmt, a, b, c, d);
   return text;
-}
-
-/// Clips the segment a–b to the rectangle [m, w−1−m] × [m, h−1−m].
-bool clip(vpImagePoint &a, vpImagePoint &b, double w, double h, double m) {
-  double t0 = 0, t1 = 1;
-  const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
-  const double p[4] = {-du, du, -dv, dv};
-  const double q[4] = {a.get_u() - m, w - 1 - m - a.get_u(), a.get_v() - m, h - 1 - m - a.get_v()};
-  for (int k = 0; k < 4; ++k) {
-    if (std::fabs(p[k]) < 1e-12) {
-      if (q[k] < 0) return false;
-      continue;
-    }
-    const double t = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
-  }
-  if (t0 >= t1) return false;
-  const vpImagePoint a0 = a;
-  a.set_uv(a0.get_u() + t0 * du, a0.get_v() + t0 * dv);
-  b.set_uv(a0.get_u() + t1 * du, a0.get_v() + t1 * dv);
-  return true;
 }
 
 /// Straight edges: HoughLinesP segments merged into lines, by decreasing support.
@@ -203,7 +183,7 @@ const DetectedLine &Detector::takeLine(size_t k) {
 
 std::array<vpImagePoint, 2> Detector::seedSegment(const DetectedLine &line) const {
   vpImagePoint a = line.a, b = line.b;
-  if (!clip(a, b, width_, height_, kSeedMargin)) throw DetectionFailed("the detected edge lies on the image border");
+  if (!clipToImage(a, b, width_, height_, kSeedMargin)) throw DetectionFailed("the detected edge lies on the image border");
   const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
   vpImagePoint a2, b2;
   a2.set_uv(a.get_u() + kSeedShrink * du, a.get_v() + kSeedShrink * dv);

@@ -3,7 +3,6 @@
 // once), and the camera velocity T_c the control law would send a robot is
 // logged; nothing moves.
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -16,20 +15,16 @@
 #include "Cli.h"
 #include "Commands.h"
 #include "FrameWriter.h"
+#include "ImageGeometry.h"
 #include "ImageSource.h"
 #include "Progress.h"
 #include "RunLog.h"
+#include "RunOutcome.h"
 #include "ServoSession.h"
 #include "Task.h"
 
 namespace primservo {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double microsecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-}
 
 std::string sceneKey(size_t k) { return "scene[" + std::to_string(k) + "]"; }
 
@@ -90,38 +85,19 @@ nlohmann::json pointsRecord(const Primitive &p, const ImageInit &init) {
 void drawSeed(vpImage<vpRGBa> &I, const TrackerSeed &seed) {
   for (const auto &line : seed.lines) vpImageDraw::drawLine(I, line[0], line[1], vpColor::yellow, 2);
   for (const auto &p : seed.ellipse_points) vpImageDraw::drawCross(I, p, 7, vpColor::yellow, 2);
-  if (seed.has_ellipse && seed.ellipse_points.empty()) {
-    // Boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4 of the seed's moments Σ.
-    const double l11 = std::sqrt(std::max(seed.n20, 1e-12)), l21 = seed.n11 / l11;
-    const double l22 = std::sqrt(std::max(seed.n02 - l21 * l21, 1e-12));
-    vpImagePoint previous;
-    for (int k = 0; k <= 90; ++k) {
-      const double t = 2 * M_PI * k / 90, a = 2 * std::cos(t), b = 2 * std::sin(t);
-      vpImagePoint p;
-      p.set_uv(seed.ellipse_center.get_u() + l11 * a, seed.ellipse_center.get_v() + l21 * a + l22 * b);
-      if (k > 0) vpImageDraw::drawLine(I, previous, p, vpColor::yellow, 2);
-      previous = p;
-    }
-  }
+  if (seed.has_ellipse && seed.ellipse_points.empty())
+    drawEllipse(I, seed.ellipse_center, seed.n20, seed.n11, seed.n02, vpColor::yellow, 2);
 }
 
-/// Starts or restarts every tracker on I. The jump check is off for this one
-/// update: a (re)initialisation is allowed to move the features.
+/// Starts or restarts every tracker on I (no jump check: they may move the features).
 void startTrackers(ServoSession &session, const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds,
                    bool first) {
-  session.setMotionKnown(true);  // no prediction yet: updateFeatures then skips the jump check
-  try {
-    if (first) {
-      session.initTrackers(I, seeds);
-    } else {
-      for (size_t k = 0; k < seeds.size(); ++k) session.reinitTracker(k, I, seeds[k]);
-      session.updateFeatures();
-    }
-  } catch (...) {
-    session.setMotionKnown(false);
-    throw;
+  if (first) {
+    session.initTrackers(I, seeds);
+    return;
   }
-  session.setMotionKnown(false);
+  for (size_t k = 0; k < seeds.size(); ++k) session.reinitTracker(k, I, seeds[k]);
+  session.updateFeatures();
 }
 
 }  // namespace
@@ -138,40 +114,22 @@ int runRecorded(const RunOptions &options) {
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
 
   StageTimes read_times, track_times, control_times;
-  std::optional<int> convergence_iteration, lost_at;
-  std::string reason;
-  double final_err = NAN;
-  int iterations_done = 0, frames_read = 0;
+  RunOutcome outcome;
+  int frames_read = 0;
   nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
   std::vector<int> reinitialised;
   Progress progress("run", source.count(), options.quiet);
 
   auto summary = [&](const std::string &failure) {
-    nlohmann::json j = {
-        {"name", task.name},
-        {"mode", "run"},
-        {"task_file", options.task_path},
-        {"images", options.images},
-        {"frames", {{"first", source.first()}, {"last", source.last()}, {"step", options.step}, {"read", frames_read}}},
-        {"iterations", iterations_done},
-        {"feature_names", session.featureNames()},
-        {"desired_features", session.s_d()},
-        {"converged", convergence_iteration.has_value() && !lost_at},
-        {"convergence_iteration", convergence_iteration ? nlohmann::json(*convergence_iteration) : nlohmann::json()},
-        {"convergence_threshold", task.control.convergence_threshold},
-        {"final_err_norm", std::isfinite(final_err) ? nlohmann::json(final_err) : nlohmann::json()},
-        {"tracking_lost", lost_at.has_value()},
-        {"lost_at", lost_at ? nlohmann::json(*lost_at) : nlohmann::json()},
-        {"reason", failure.empty() ? reason : failure},
-        {"losses", losses},
-        {"reinitialised_frames", reinitialised},
-        {"missing_frames", source.skipped()},
-        {"detected", detected},
-        {"rank", session.linkage().rank},
-        {"linkage", session.linkage().name},
-        {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}}},
-        {"timing_us", {{"read", read_times.summary()}, {"track", track_times.summary()},
-                       {"control", control_times.summary()}}}};
+    nlohmann::json j = commonSummary(task, session, outcome, "run", options.task_path, failure);
+    j["images"] = options.images;
+    j["frames"] = {{"first", source.first()}, {"last", source.last()}, {"step", options.step}, {"read", frames_read}};
+    j["losses"] = losses;
+    j["reinitialised_frames"] = reinitialised;
+    j["missing_frames"] = source.skipped();
+    j["detected"] = detected;
+    j["timing_us"] = {{"read", read_times.summary()}, {"track", track_times.summary()},
+                      {"control", control_times.summary()}};
     writeSummary(options.out_dir, j);
   };
 
@@ -242,7 +200,7 @@ int runRecorded(const RunOptions &options) {
         row.s_d = session.s_d();
         row.err_norm = NAN;
         log.write(row);
-        iterations_done = k + 1;
+        outcome.untracked(k);
         session.applied(k, v);
         if (frames.wants(k)) {
           vpImage<vpRGBa> annotated;
@@ -251,8 +209,7 @@ int runRecorded(const RunOptions &options) {
           frames.write(k, annotated);
         }
         if (redetect) {  // this frame was the one re-detection: give up
-          lost_at = k;
-          reason = lost.what();
+          outcome.lost(k, lost.what());
           break;
         }
         redetect = true;  // after a loss, or a first initialisation that failed
@@ -272,9 +229,7 @@ int runRecorded(const RunOptions &options) {
       row.s_d = session.s_d();
       for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       log.write(row);
-      if (!convergence_iteration && row.err_norm < task.control.convergence_threshold) convergence_iteration = k;
-      final_err = row.err_norm;
-      iterations_done = k + 1;
+      outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
       const bool detection_frame = !seeds.empty();
       if (frames.wants(k, detection_frame)) {
         vpImage<vpRGBa> annotated;
@@ -285,11 +240,8 @@ int runRecorded(const RunOptions &options) {
       }
       progress.update(k, row.err_norm, session.phase(k));
     }
-    if (redetect && !lost_at) {
-      // The sequence ended before re-detection could be tried.
-      lost_at = iterations_done - 1;
-      reason = losses.back().value("reason", std::string());
-    }
+    if (redetect && !outcome.lost_at)  // the sequence ended before re-detection could be tried
+      outcome.lost(outcome.iterations_done - 1, losses.back().value("reason", std::string()));
   } catch (const std::exception &error) {
     progress.finish();
     summary(std::string("stopped by an error: ") + error.what());
@@ -297,16 +249,7 @@ int runRecorded(const RunOptions &options) {
   }
   progress.finish();
   summary("");
-
-  if (!options.quiet) {
-    std::cerr << "log: " << (std::filesystem::path(options.out_dir) / "log.csv").string() << "\n"
-              << "summary: " << (std::filesystem::path(options.out_dir) / "summary.json").string() << "\n";
-  }
-  if (lost_at) {
-    std::cerr << "primservo: tracking lost at iteration " << *lost_at << " and not recovered: " << reason << "\n";
-    return kExitTrackingLost;
-  }
-  return kExitOk;
+  return finishRun(outcome, options.out_dir, options.quiet, " and not recovered");
 }
 
 }  // namespace primservo

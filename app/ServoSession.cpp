@@ -55,14 +55,21 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
 
 void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds) {
   for (size_t k = 0; k < trackers_.size(); ++k) trackers_[k]->init(I, seeds.at(k));
-  predicted_.clear();
+  restarted();
   updateFeatures();
 }
 
 void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed) {
   trackers_.at(primitive)->init(I, seed);
+  restarted();
+}
+
+void ServoSession::restarted() {
+  // A (re)initialisation may move the features as far as it likes: no jump
+  // check on the next update, and the target-motion estimate starts again.
+  fresh_ = true;
   predicted_.clear();
-  if (estimator_) estimator_->reset();  // e1 jumps across a re-detection: start the estimate again
+  if (estimator_) estimator_->reset();
 }
 
 void ServoSession::track(const vpImage<unsigned char> &I) {
@@ -71,10 +78,11 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
 }
 
 void ServoSession::updateFeatures() {
+  // Against the motion the applied velocity predicts (simulate), else against the previous frame.
   const std::vector<double> previous = motion_known_ && !predicted_.empty() ? predicted_ : features_.current();
-  const bool check = !predicted_.empty() || !motion_known_;
   for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
-  if (check && !previous.empty()) checkJump(previous, features_.current());
+  if (!fresh_) checkJump(previous, features_.current());
+  fresh_ = false;
 }
 
 void ServoSession::checkJump(const std::vector<double> &previous, const std::vector<double> &now) const {
@@ -116,7 +124,9 @@ vpColVector ServoSession::control(int iteration) {
 
 void ServoSession::applied(int iteration, const vpColVector &v) {
   schedule_.advance(iteration, v, task_.control.dt);
-  if (estimator_) camera_rate_ = function_.e1RateFromCamera(v);
+  // Open loop (run) the camera does not follow v: all image motion is then
+  // the target's, as far as the estimator can tell.
+  if (estimator_) camera_rate_ = motion_known_ ? function_.e1RateFromCamera(v) : vpColVector(function_.e1().getRows(), 0.0);
   if (!motion_known_) return;
   // First-order prediction of the next features: s + L T_c dt (eq. 3).
   const vpColVector s_dot = function_.L() * v;

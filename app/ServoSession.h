@@ -35,7 +35,8 @@ class ServoSession {
   void reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed);
   /// Tracks every primitive into I and updates s. Throws TrackingLost.
   void track(const vpImage<unsigned char> &I);
-  /// Updates s from the trackers as they are now (after init). Throws TrackingLost on a jump.
+  /// Updates s from the trackers as they are now (after reinitTracker()). Throws
+  /// TrackingLost on a jump, except right after a (re)initialisation.
   void updateFeatures();
 
   /// T_c at an iteration (eq. 12) with the secondary schedule's terms.
@@ -60,6 +61,7 @@ class ServoSession {
 
  private:
   void checkJump(const std::vector<double> &previous, const std::vector<double> &now) const;
+  void restarted();
 
   const Task &task_;
   FeatureStack features_;
@@ -68,6 +70,7 @@ class ServoSession {
   LinkageAnalysis linkage_;
   std::vector<std::unique_ptr<PrimitiveTracker>> trackers_;
   bool motion_known_ = false;
+  bool fresh_ = true;  ///< trackers just (re)started: the next update is not a jump
   std::vector<double> predicted_;  ///< s expected at the next image (simulate)
   std::optional<TargetMotionEstimator> estimator_;
   vpColVector camera_rate_;  ///< W L⁺ L T_c of the velocity last applied

@@ -2,12 +2,10 @@
 // renders the scene from the camera's pose, tracks it, computes T_c with the
 // task function and lets vpSimulatorCamera integrate it over dt.
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
-#include <unistd.h>
 
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/io/vpImageIo.h>
@@ -20,17 +18,12 @@
 #include "Progress.h"
 #include "Renderer.h"
 #include "RunLog.h"
+#include "RunOutcome.h"
 #include "ServoSession.h"
 #include "Task.h"
 
 namespace primservo {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double microsecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-}
 
 std::array<double, 6> poseVector(const vpHomogeneousMatrix &oMc) {
   const vpTranslationVector t = oMc.getTranslationVector();
@@ -85,37 +78,12 @@ int runSimulate(const SimulateOptions &options) {
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
 
   StageTimes render_times, track_times, control_times;
-  std::optional<int> convergence_iteration;
-  std::optional<int> lost_at;
-  std::string reason;
-  double final_err = NAN;
-  int iterations_done = 0;
+  RunOutcome outcome;
   Progress progress("simulate", task.control.iterations, options.quiet);
-
   auto summary = [&](const std::string &failure) {
-    nlohmann::json j = {
-        {"name", task.name},
-        {"mode", "simulate"},
-        {"task_file", options.task_path},
-        {"iterations", iterations_done},
-        {"feature_names", session.featureNames()},
-        {"desired_features", session.s_d()},
-        {"converged", convergence_iteration.has_value() && !lost_at},
-        {"convergence_iteration", convergence_iteration ? nlohmann::json(*convergence_iteration) : nlohmann::json()},
-        {"convergence_threshold", task.control.convergence_threshold},
-        {"final_err_norm", std::isfinite(final_err) ? nlohmann::json(final_err) : nlohmann::json()},
-        {"tracking_lost", lost_at.has_value()},
-        {"lost_at", lost_at ? nlohmann::json(*lost_at) : nlohmann::json()},
-        {"reason", failure.empty() ? reason : failure},
-        {"rank", session.linkage().rank},
-        {"linkage", session.linkage().name},
-        {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt},
-                     {"iterations", task.control.iterations}}},
-        {"secondary", nlohmann::json::array()},
-        {"timing_us", {{"render", render_times.summary()}, {"track", track_times.summary()},
-                       {"control", control_times.summary()}}}};
-    for (const auto &s : task.secondary)
-      j["secondary"].push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity}, {"from", s.from}, {"to", s.to}});
+    nlohmann::json j = commonSummary(task, session, outcome, "simulate", options.task_path, failure);
+    j["timing_us"] = {{"render", render_times.summary()}, {"track", track_times.summary()},
+                      {"control", control_times.summary()}};
     writeSummary(options.out_dir, j);
   };
 
@@ -146,15 +114,14 @@ int runSimulate(const SimulateOptions &options) {
         track_times.add(microsecondsSince(start));
       } catch (const TrackingLost &lost) {
         // Zero velocity, the row marked untracked, and stop (exit 3).
-        lost_at = k;
-        reason = lost.what();
+        outcome.lost(k, lost.what());
+        outcome.untracked(k);
         row.tracked = false;
         row.s = session.s();
         row.s_d = session.s_d();
         row.err_norm = NAN;
         row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
-        iterations_done = k + 1;
         robot.setVelocity(vpRobot::CAMERA_FRAME, v);
         break;
       }
@@ -169,9 +136,7 @@ int runSimulate(const SimulateOptions &options) {
       for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
-      if (!convergence_iteration && row.err_norm < task.control.convergence_threshold) convergence_iteration = k;
-      final_err = row.err_norm;
-      iterations_done = k + 1;
+      outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
       if (options.save_frames > 0 && k % options.save_frames == 0) saveFrame(I, session, frames_dir, k);
       progress.update(k, row.err_norm, session.phase(k));
 
@@ -185,16 +150,7 @@ int runSimulate(const SimulateOptions &options) {
   }
   progress.finish();
   summary("");
-
-  if (!options.quiet) {
-    std::cerr << "log: " << (std::filesystem::path(options.out_dir) / "log.csv").string() << "\n"
-              << "summary: " << (std::filesystem::path(options.out_dir) / "summary.json").string() << "\n";
-  }
-  if (lost_at) {
-    std::cerr << "primservo: tracking lost at iteration " << *lost_at << ": " << reason << "\n";
-    return kExitTrackingLost;
-  }
-  return kExitOk;
+  return finishRun(outcome, options.out_dir, options.quiet);
 }
 
 }  // namespace primservo

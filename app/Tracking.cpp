@@ -13,6 +13,7 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureLine.h>
 
+#include "ImageGeometry.h"
 #include "SubpixelEdges.h"
 
 namespace primservo {
@@ -34,29 +35,6 @@ void configureMe(vpMe &me, const TrackerSpec &s, double sample_step) {
 }
 
 std::string what(const vpException &e) { return e.getStringMessage(); }
-
-/// Clips the segment a–b to the image shrunk by `margin` (Liang–Barsky).
-bool clipToImage(vpImagePoint &a, vpImagePoint &b, unsigned width, unsigned height, double margin) {
-  double t0 = 0, t1 = 1;
-  const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
-  const double p[4] = {-du, du, -dv, dv};
-  const double q[4] = {a.get_u() - margin, width - 1 - margin - a.get_u(), a.get_v() - margin,
-                       height - 1 - margin - a.get_v()};
-  for (int k = 0; k < 4; ++k) {
-    if (std::fabs(p[k]) < 1e-12) {
-      if (q[k] < 0) return false;
-      continue;
-    }
-    const double t = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
-  }
-  if (t0 >= t1) return false;
-  const vpImagePoint a0 = a;
-  a.set_uv(a0.get_u() + t0 * du, a0.get_v() + t0 * dv);
-  b.set_uv(a0.get_u() + t1 * du, a0.get_v() + t1 * dv);
-  return true;
-}
 
 vpImagePoint toPixel(const vpCameraParameters &cam, const vpColVector &cP) {
   vpImagePoint ip;
@@ -286,7 +264,7 @@ class EllipseTracker : public PrimitiveTracker {
     // vpMeEllipse (3.5.0) drifts when its whole-pixel sites bias its own fit
     // (on small ellipses it slowly shrinks onto the shading): when it strays
     // from the refined ellipse, restart it there.
-    const ImageEllipse &visp_ellipse = *visp().ellipse;
+    const ImageEllipse visp_ellipse = *visp().ellipse;
     const double px = cam_.get_px();
     const double centre_gap = px * std::hypot(fitted->xc - visp_ellipse.xc, fitted->yc - visp_ellipse.yc);
     const double size_gap = std::fabs((fitted->n20 + fitted->n02) / (visp_ellipse.n20 + visp_ellipse.n02) - 1);
@@ -323,19 +301,8 @@ class EllipseTracker : public PrimitiveTracker {
 
  public:
   void draw(vpImage<vpRGBa> &I) const override {
-    // Boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4 of the moments Σ = [[n20, n11], [n11, n02]].
-    const vpImagePoint c = ellipse_->getCenter();
     const vpColVector n = ellipse_->get_nij();
-    const double l11 = std::sqrt(std::max(n[0], 1e-12)), l21 = n[1] / l11;
-    const double l22 = std::sqrt(std::max(n[2] - l21 * l21, 1e-12));
-    vpImagePoint previous;
-    for (int k = 0; k <= 90; ++k) {
-      const double t = 2 * M_PI * k / 90, a = 2 * std::cos(t), b = 2 * std::sin(t);
-      vpImagePoint p;
-      p.set_uv(c.get_u() + l11 * a, c.get_v() + l21 * a + l22 * b);
-      if (k > 0) vpImageDraw::drawLine(I, previous, p, vpColor::blue, 1);
-      previous = p;
-    }
+    drawEllipse(I, ellipse_->getCenter(), n[0], n[1], n[2], vpColor::blue);
     drawSites(I, ellipse_->getMeList());
   }
 

@@ -1,0 +1,56 @@
+#include "RunOutcome.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "Cli.h"
+
+namespace primservo {
+
+void RunOutcome::tracked(int iteration, double err_norm, double convergence_threshold) {
+  if (!convergence_iteration && err_norm < convergence_threshold) convergence_iteration = iteration;
+  final_err = err_norm;
+  iterations_done = iteration + 1;
+}
+
+nlohmann::json commonSummary(const Task &task, const ServoSession &session, const RunOutcome &outcome,
+                             const std::string &mode, const std::string &task_path, const std::string &failure) {
+  auto optional = [](const std::optional<int> &x) { return x ? nlohmann::json(*x) : nlohmann::json(); };
+  nlohmann::json secondary = nlohmann::json::array();
+  for (const auto &s : task.secondary)
+    secondary.push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity}, {"from", s.from}, {"to", s.to}});
+  return {{"name", task.name},
+          {"mode", mode},
+          {"task_file", task_path},
+          {"iterations", outcome.iterations_done},
+          {"feature_names", session.featureNames()},
+          {"desired_features", session.s_d()},
+          {"converged", outcome.convergence_iteration.has_value() && !outcome.lost_at && failure.empty()},
+          {"convergence_iteration", optional(outcome.convergence_iteration)},
+          {"convergence_threshold", task.control.convergence_threshold},
+          {"final_err_norm", std::isfinite(outcome.final_err) ? nlohmann::json(outcome.final_err) : nlohmann::json()},
+          {"tracking_lost", outcome.lost_at.has_value()},
+          {"lost_at", optional(outcome.lost_at)},
+          {"reason", failure.empty() ? outcome.reason : failure},
+          {"rank", session.linkage().rank},
+          {"linkage", session.linkage().name},
+          {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}, {"iterations", task.control.iterations},
+                       {"target_motion_estimation", task.control.target_motion.has_value()}}},
+          {"secondary", secondary}};
+}
+
+int finishRun(const RunOutcome &outcome, const std::string &out_dir, bool quiet, const std::string &loss_detail) {
+  if (!quiet) {
+    std::cerr << "log: " << (std::filesystem::path(out_dir) / "log.csv").string() << "\n"
+              << "summary: " << (std::filesystem::path(out_dir) / "summary.json").string() << "\n";
+  }
+  if (outcome.lost_at) {
+    std::cerr << "primservo: tracking lost at iteration " << *outcome.lost_at << loss_detail << ": " << outcome.reason
+              << "\n";
+    return kExitTrackingLost;
+  }
+  return kExitOk;
+}
+
+}  // namespace primservo

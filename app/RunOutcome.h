@@ -1,0 +1,47 @@
+#pragma once
+// What simulate and run both keep track of to summarise a run (convergence,
+// loss), the summary.json keys they share, and how a run ends on the terminal.
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ServoSession.h"
+#include "Task.h"
+
+namespace primservo {
+
+using Clock = std::chrono::steady_clock;
+
+inline double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+struct RunOutcome {
+  int iterations_done = 0;
+  std::optional<int> convergence_iteration;
+  std::optional<int> lost_at;
+  double final_err = NAN;
+  std::string reason;
+
+  /// Accounts for a tracked iteration and its ‖s − s_d‖.
+  void tracked(int iteration, double err_norm, double convergence_threshold);
+  /// Accounts for an iteration without features (tracking lost there).
+  void untracked(int iteration) { iterations_done = iteration + 1; }
+  void lost(int iteration, const std::string &why) {
+    lost_at = iteration;
+    reason = why;
+  }
+};
+
+/// The summary.json keys of ARCHITECTURE.md common to both modes; `failure`
+/// replaces the reason when the run was stopped by an error.
+nlohmann::json commonSummary(const Task &task, const ServoSession &session, const RunOutcome &outcome,
+                             const std::string &mode, const std::string &task_path, const std::string &failure);
+
+/// Says where the outputs are (unless quiet), reports a loss, and returns the exit status.
+int finishRun(const RunOutcome &outcome, const std::string &out_dir, bool quiet, const std::string &loss_detail = "");
+
+}  // namespace primservo
