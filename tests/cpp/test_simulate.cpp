@@ -296,3 +296,37 @@ TEST(SimulateMovingTarget, EstimatingTargetMotionRemovesTheTrackingLag) {
   EXPECT_LT(estimated, 1e-3);
   EXPECT_LT(estimated, plain / 20);
 }
+
+TEST(SimulateHorizontalEdges, HorizontalLimbsAndEdgesAreTracked) {
+  // ViSP 3.5.0 is known to lose moving-edge sites near the 0°/180° mask
+  // boundary on near-horizontal edges: a horizontal cylinder (turning around
+  // it along vy) and an unrotated square must still be tracked to the pixel.
+  std::string cylinder = readFile(shippedTask("cylinder"));
+  for (const auto &[from, to] : {std::pair<std::string, std::string>{"axis: [0, 1, 0]", "axis: [1, 0, 0]"},
+                                 {"axis: vx, velocity: 0.05", "axis: vy, velocity: 0.05"},
+                                 {"axis: vx, velocity: -0.05", "axis: vy, velocity: -0.05"}}) {
+    const auto at = cylinder.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    cylinder.replace(at, from.size(), to);
+  }
+  std::string square = readFile(shippedTask("square"));
+  for (const auto &[from, to] : {std::pair<std::string, std::string>{"desired: [0, 0, 0.8, 0, 0, 20]", "desired: [0, 0, 0.8, 0, 0, 0]"},
+                                 {"initial: [0.05, -0.03, 1.0, 8, -6, 35]", "initial: [0.05, -0.03, 1.0, 8, -6, 3]"}}) {
+    const auto at = square.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    square.replace(at, from.size(), to);
+  }
+  for (const auto &[name, yaml] : {std::pair<std::string, std::string>{"horizontal_cylinder", cylinder}, {"level_square", square}}) {
+    const std::string out = ::testing::TempDir() + name;
+    std::filesystem::remove_all(out);
+    const auto r = runPrimservo("simulate " + writeTask(name, yaml) + " --out " + out + " -q");
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    const Log log = readLog(out);
+    EXPECT_LT(log.at(log.rows.size() - 1, "err_norm"), 1e-3) << name;
+    const size_t n = readSummary(out)["feature_names"].size();
+    for (size_t k = 0; k < log.rows.size(); ++k)
+      for (size_t i = 0; i < n; i += 2)
+        EXPECT_LT(std::fabs(log.at(k, "s_" + std::to_string(i)) - log.at(k, "gt_" + std::to_string(i))) * 800, 0.5)
+            << name << " iteration " << k << " feature " << i;
+  }
+}
