@@ -6,17 +6,24 @@ VENV := .venv
 PRIMSERVO := $(BUILD)/primservo
 DEMO_OUT ?= out/demo
 
-.PHONY: all setup build test test-cpp test-python demo bench clean
+.PHONY: all setup configure build app test test-cpp test-python demo bench clean
 
 all: build
 
 setup:
 	@bash scripts/setup.sh
 
-build: setup
+configure: setup
 	@mkdir -p $(BUILD)
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/cmake.log 2>&1 || (cat $(BUILD)/cmake.log; exit 1)
+
+# everything, tests included
+build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
+
+# the executable alone (demo, bench)
+app: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo
 
 test: build
 	@$(MAKE) --no-print-directory test-cpp test-python
@@ -32,10 +39,10 @@ test-python:
 	if [ $$status -eq 5 ]; then echo "make: pytest collected no test in tests/python"; exit 1; fi; \
 	exit $$status
 
-demo: build
+demo: app
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
 
-bench: build
+bench: app
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:

@@ -58,7 +58,6 @@ vpLine makeLine(const Vec3 &point, const Vec3 &direction, const Vec3 *preferred_
   return line;
 }
 
-std::vector<double> lineValues(const vpFeatureLine &line) { return {line.getRho(), line.getTheta()}; }
 
 // --- cylinder: two limbs (paper eq. 5–7) -----------------------------------
 class CylinderBlock : public FeatureBlock {

@@ -62,7 +62,7 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
                                  const ImageLine &reference) {
   std::vector<std::array<double, 2>> xy;
   for (const auto &p : points) {
-    double x, y;
+    double x = 0, y = 0;
     vpPixelMeterConversion::convertPoint(cam, p, x, y);
     xy.push_back({x, y});
   }
