@@ -19,6 +19,9 @@ double bilinear(const vpImage<unsigned char> &I, double u, double v) {
   return (1 - a) * (1 - b) * I[i][j] + a * (1 - b) * I[i][j + 1] + (1 - a) * b * I[i + 1][j] + a * b * I[i + 1][j + 1];
 }
 
+// Levels on each side of an edge are fitted on samples kLevelNear … kLevelFar pixels away.
+constexpr int kLevelNear = 2, kLevelFar = 4;
+
 double median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
@@ -28,31 +31,48 @@ double median(std::vector<double> values) {
 
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
                                             double nv, int reach) {
-  // Intensity samples at t = −reach−1 … reach+1 along the normal, and their
-  // central differences g(t) for t = −reach … reach.
-  const int n = 2 * reach + 3;
-  double samples[32];
-  if (n > 32) return std::nullopt;
+  // Intensity samples at t = −M … M along the normal (M leaves room for the
+  // level fits on both sides of a peak found within ±reach).
+  const int M = reach + kLevelFar + 1, n = 2 * M + 1;
+  double samples[64];
+  if (n > 64) return std::nullopt;
   for (int k = 0; k < n; ++k) {
-    const double t = k - reach - 1;
-    samples[k] = bilinear(I, site.get_u() + t * nu, site.get_v() + t * nv);
+    samples[k] = bilinear(I, site.get_u() + (k - M) * nu, site.get_v() + (k - M) * nv);
     if (std::isnan(samples[k])) return std::nullopt;
   }
-  int best = -1;
-  double best_g = 0;
-  double g[32];
-  for (int k = 1; k < n - 1; ++k) {
-    g[k] = 0.5 * (samples[k + 1] - samples[k - 1]);
-    if (std::fabs(g[k]) > std::fabs(best_g)) {
-      best_g = g[k];
-      best = k;
-    }
+  // The strongest central difference within ±reach: the edge's pixel.
+  int peak = -1;
+  double peak_g = 0;
+  for (int k = M - reach; k <= M + reach; ++k) {
+    const double g = 0.5 * (samples[k + 1] - samples[k - 1]);
+    if (std::fabs(g) > std::fabs(peak_g)) peak_g = g, peak = k;
   }
-  if (best <= 1 || best >= n - 2 || std::fabs(best_g) < 2.0) return std::nullopt;  // peak at the border, or no edge
-  const double gm = std::fabs(g[best - 1]), g0 = std::fabs(g[best]), gp = std::fabs(g[best + 1]);
-  const double curvature = gm - 2 * g0 + gp;
-  const double offset = curvature < 0 ? 0.5 * (gm - gp) / curvature : 0.0;
-  const double t = best - reach - 1 + std::clamp(offset, -0.5, 0.5);
+  if (peak <= M - reach || peak >= M + reach || std::fabs(peak_g) < 2.0) return std::nullopt;  // at the border, or no edge
+
+  // The intensity on each side is a line (shading, gradients): fit both away
+  // from the edge and find where the profile crosses their mean at the edge.
+  // Unlike the gradient peak, this is not pulled towards the shaded side.
+  auto levelAt = [&](int from, int to, double t) {
+    double st = 0, sy = 0, stt = 0, sty = 0, count = 0;
+    for (int k = from; k <= to; ++k) st += k, sy += samples[k], stt += double(k) * k, sty += k * samples[k], ++count;
+    const double slope = (count * sty - st * sy) / (count * stt - st * st);
+    return (sy - slope * st) / count + slope * t;
+  };
+  double edge = peak;
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    const double mid = 0.5 * (levelAt(peak - kLevelFar, peak - kLevelNear, edge) +
+                              levelAt(peak + kLevelNear, peak + kLevelFar, edge));
+    bool found = false;
+    for (int k = peak - 1; k < peak + 1 && !found; ++k) {
+      const double a = samples[k] - mid, b = samples[k + 1] - mid;
+      if ((a <= 0 && b > 0) || (a >= 0 && b < 0)) {
+        edge = k + a / (a - b);
+        found = true;
+      }
+    }
+    if (!found) return std::nullopt;
+  }
+  const double t = edge - M;
   vpImagePoint refined;
   refined.set_uv(site.get_u() + t * nu, site.get_v() + t * nv);
   return refined;

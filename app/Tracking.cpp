@@ -25,6 +25,7 @@ constexpr double kMinSiteFraction = 0.25;  // of the sites a tracker started wit
 constexpr unsigned kMinSites = 6;
 constexpr double kRestartCentrePx = 0.3;        // ellipse: restart ViSP's tracker beyond this centre gap
 constexpr double kRestartSizeFraction = 0.01;   // or this relative gap in n20 + n02
+constexpr double kResampleFraction = 0.8;       // ellipse: resample when fewer sites than this fraction are left
 
 void configureMe(vpMe &me, const TrackerSpec &s, double sample_step) {
   me.setRange(static_cast<unsigned>(s.range));
@@ -237,6 +238,12 @@ class EllipseTracker : public PrimitiveTracker {
                          std::to_string(initial_sites_));
     checkInImage(I);
     measure(I);
+    // Sites left on one arc only make a poorly conditioned fit: sample the
+    // whole contour again from the ellipse just measured, and measure again.
+    if (sites < kResampleFraction * initial_sites_ && measurement_.ellipse) {
+      restartAt(I, *measurement_.ellipse);
+      measure(I);
+    }
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
