@@ -12,5 +12,5 @@ control: {lambda: 1.0, interaction: desired, dt: 0.04, iterations: 630}
 secondary:
   - {axis: vx, velocity: 0.05, from: 200, to: 380}
   - {axis: vx, velocity: -0.05, from: 420, to: 630}
-tracker: {range: 10, threshold: 15000, sample_step: 3, mask_size: 5}
+tracker: {range: 10, threshold: 15000, sample_step: 5, mask_size: 5}
 render: {noise_sigma: 2.0, seed: 1}
