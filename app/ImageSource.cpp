@@ -1,5 +1,7 @@
 #include "ImageSource.h"
 
+#include <visp3/core/vpImageTools.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -227,6 +229,15 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
   index_ = next_;
   next_ += step_;
   return true;
+}
+
+Undistortion::Undistortion(const vpCameraParameters &cam, unsigned width, unsigned height) {
+  vpImageTools::initUndistortMap(cam, width, height, map_u_, map_v_, map_du_, map_dv_);
+}
+
+void Undistortion::apply(vpImage<unsigned char> &I) {
+  vpImageTools::undistort(I, map_u_, map_v_, map_du_, map_dv_, scratch_);
+  std::swap(I, scratch_);
 }
 
 }  // namespace primservo

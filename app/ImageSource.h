@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpArray2D.h>
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImage.h>
 
 namespace primservo {
@@ -21,6 +23,19 @@ struct ImageSourceOptions {
   long last = -1;      ///< last frame index (-1: the largest present)
   long step = 1;
   bool skip_missing = false;  ///< a missing numbered frame: warn and skip instead of failing
+};
+
+/// Undistorts frames of a camera with radial distortion (ViSP's kud model),
+/// so that they follow its pinhole model (CameraSpec::pinhole()).
+class Undistortion {
+ public:
+  Undistortion(const vpCameraParameters &cam, unsigned width, unsigned height);
+  void apply(vpImage<unsigned char> &I);
+
+ private:
+  vpArray2D<int> map_u_, map_v_;
+  vpArray2D<float> map_du_, map_dv_;
+  vpImage<unsigned char> scratch_;
 };
 
 class ImageSource {

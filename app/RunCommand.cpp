@@ -116,6 +116,8 @@ int runRecorded(const RunOptions &options) {
   StageTimes read_times, track_times, control_times;
   RunOutcome outcome;
   int frames_read = 0;
+  std::optional<Undistortion> undistortion;
+  if (task.camera.distorted) undistortion.emplace(task.camera.cam, task.camera.width, task.camera.height);
   nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
   std::vector<int> reinitialised;
   Progress progress("run", source.count(), options.quiet);
@@ -147,6 +149,7 @@ int runRecorded(const RunOptions &options) {
                           "the image is " + std::to_string(I.getWidth()) + "x" + std::to_string(I.getHeight()) +
                               " but the camera of " + task.source + " is " + std::to_string(task.camera.width) + "x" +
                               std::to_string(task.camera.height));
+      if (undistortion) undistortion->apply(I);  // the trackers work in the pinhole model
       const int k = source.position();
 
       LogRow row;

@@ -46,7 +46,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
   if (task.control.target_motion) estimator_.emplace(*task.control.target_motion);
   for (const auto &primitive : task.scene) {
     try {
-      trackers_.push_back(makeTracker(primitive, task.tracker, task.camera.cam));
+      trackers_.push_back(makeTracker(primitive, task.tracker, task.camera.pinhole()));
     } catch (const std::invalid_argument &error) {
       throw ConfigError(task.source, "scene", error.what());
     }

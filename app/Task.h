@@ -36,6 +36,13 @@ struct CameraSpec {
   unsigned width = 640;
   unsigned height = 480;
   bool distorted = false;
+  /// The same camera without distortion: the model of undistorted images,
+  /// which is what the trackers and features work in.
+  vpCameraParameters pinhole() const {
+    vpCameraParameters p;
+    p.initPersProjWithoutDistortion(cam.get_px(), cam.get_py(), cam.get_u0(), cam.get_v0());
+    return p;
+  }
 };
 
 struct ControlSpec {
