@@ -12,6 +12,21 @@
 namespace primservo {
 namespace {
 
+/// A whole number ≥ `min`, with a message a user can read.
+CLI::Validator atLeast(int min) {
+  return CLI::Validator(
+      [min](std::string &text) -> std::string {
+        try {
+          size_t used = 0;
+          const long value = std::stol(text, &used);
+          if (used == text.size() && value >= min) return "";
+        } catch (const std::exception &) {
+        }
+        return "expected a whole number >= " + std::to_string(min) + ", got '" + text + "'";
+      },
+      "INT>=" + std::to_string(min));
+}
+
 /// Runs a subcommand: bad input is one line and exit 2, anything unexpected
 /// one line and exit 1 — never an exception trace.
 template <class Fn> int guarded(Fn &&fn) {
@@ -64,9 +79,9 @@ int runCli(int argc, char **argv) {
   simulate_cmd->add_option("--out", simulate.out_dir, "output folder for log.csv and summary.json")->required();
   simulate_cmd->add_option("--save-frames", simulate.save_frames,
                            "save every Nth rendered frame as PNG with the tracked primitives drawn (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  simulate_cmd->add_option("--iterations", simulate.iterations, "override control.iterations")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(0));
+  simulate_cmd->add_option("--iterations", simulate.iterations, "override control.iterations")->check(atLeast(1));
+  simulate_cmd->add_option("--video", simulate.video, "write the annotated frames as a video (needs OpenCV)");
   simulate_cmd->add_flag("--quiet,-q", simulate.quiet, "no progress line");
 
   RunOptions run;
@@ -77,9 +92,9 @@ int runCli(int argc, char **argv) {
   run_cmd->add_option("--out", run.out_dir, "output folder for log.csv and summary.json")->required();
   run_cmd->add_option("--first", run.first, "first frame index of the sequence");
   run_cmd->add_option("--last", run.last, "last frame index of the sequence");
-  run_cmd->add_option("--step", run.step, "frame step")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--step", run.step, "frame step")->check(atLeast(1));
   run_cmd->add_option("--save-frames", run.save_frames, "save every Nth frame with the tracked primitives drawn")
-      ->check(CLI::NonNegativeNumber);
+      ->check(atLeast(0));
   run_cmd->add_option("--video", run.video, "write the annotated frames as a video (needs OpenCV)");
   run_cmd->add_flag("--skip-missing", run.skip_missing,
                     "go on past a missing numbered frame with a warning (default: exit 2 before processing)");

@@ -16,6 +16,7 @@ struct SimulateOptions {
   std::string task_path;
   std::string out_dir;
   int save_frames = 0;  ///< every Nth frame as PNG with the tracked primitives (0: none)
+  std::string video;    ///< optional annotated video output
   bool quiet = false;
   std::optional<int> iterations;  ///< overrides control.iterations
 };

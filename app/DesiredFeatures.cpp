@@ -1,5 +1,7 @@
 #include "DesiredFeatures.h"
 
+#include <cmath>
+
 namespace primservo {
 
 void setDesiredFeatures(const Task &task, FeatureStack &stack) {
@@ -14,7 +16,14 @@ void setDesiredFeatures(const Task &task, FeatureStack &stack) {
                         }() + "), got " + std::to_string(values.size()));
     if (!task.desired_depth)
       throw ConfigError(task.source, "desired_depth", "missing key (needed with desired_features for L at s_d)");
-    const auto slices = stack.split(values);
+    // Angles in the task file are degrees: θ of lines too.
+    std::vector<double> radians = values;
+    const auto names = stack.names();
+    for (size_t i = 0; i < names.size(); ++i) {
+      const auto colon = names[i].find(':');
+      if (names[i].compare(colon == std::string::npos ? 0 : colon + 1, 5, "theta") == 0) radians[i] *= M_PI / 180.0;
+    }
+    const auto slices = stack.split(radians);
     for (size_t k = 0; k < stack.blocks.size(); ++k) {
       try {
         stack.blocks[k]->setDesiredFromImage(slices[k], *task.desired_depth);
@@ -27,7 +36,7 @@ void setDesiredFeatures(const Task &task, FeatureStack &stack) {
   for (size_t k = 0; k < stack.blocks.size(); ++k) {
     try {
       stack.blocks[k]->setDesiredFromPose(*task.cdMo);
-    } catch (const std::invalid_argument &error) {
+    } catch (const std::exception &error) {  // vpException too: a degenerate view of the primitive
       throw ConfigError(task.source, "scene[" + std::to_string(k) + "]", error.what());
     }
   }

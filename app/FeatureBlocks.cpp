@@ -83,17 +83,15 @@ class CylinderBlock : public FeatureBlock {
     return {limbs[0].getRho(), limbs[0].getTheta(), limbs[1].getRho(), limbs[1].getTheta()};
   }
   ImageMeasurement projectGeometry(const vpHomogeneousMatrix &cMo) override {
-    vpFeatureLine limbs[2];
-    buildCylinderLimbs(cylinder_, cMo, limbs[0], limbs[1]);
-    alignLimbsToDesired(limbs[0], limbs[1], desired_[0], desired_[1]);
-    return {{{limbs[0].getRho(), limbs[0].getTheta()}, {limbs[1].getRho(), limbs[1].getTheta()}}, std::nullopt};
+    const auto v = fromGeometry(cMo);
+    return {{{v[0], v[1]}, {v[2], v[3]}}, std::nullopt};
   }
   void setCurrentFromImage(const ImageMeasurement &m) override {
     expectLines(m, 2, "a cylinder");
     current_[0].setRhoTheta(m.lines[0].rho, m.lines[0].theta);
     current_[1].setRhoTheta(m.lines[1].rho, m.lines[1].theta);
     alignLimbsToDesired(current_[0], current_[1], desired_[0], desired_[1]);
-    setPlanesFromLines(current_);
+    if (current_depth_needed_) setPlanesFromLines(current_);
   }
   void setCurrentFromPose(const vpHomogeneousMatrix &cMo) override {
     buildCylinderLimbs(cylinder_, cMo, current_[0], current_[1]);
@@ -155,7 +153,7 @@ class SphereBlock : public FeatureBlock {
     if (!m.ellipse) throw std::invalid_argument("a sphere needs a tracked ellipse");
     const ImageEllipse &e = *m.ellipse;
     current_.buildFrom(e.xc, e.yc, e.n20, e.n11, e.n02, 0, 0, 1);
-    setDepthFromRadius(current_, radius_);
+    if (current_depth_needed_) setDepthFromRadius(current_, radius_);
   }
   void setCurrentFromPose(const vpHomogeneousMatrix &cMo) override {
     sphere_.track(cMo);

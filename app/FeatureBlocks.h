@@ -39,6 +39,10 @@ class FeatureBlock {
   /// s from the trackers' measurement, aligned with s_d; the depth terms of
   /// the current interaction matrix come from the image and the known sizes.
   virtual void setCurrentFromImage(const ImageMeasurement &measurement) = 0;
+  /// Whether setCurrentFromImage() also recovers the depth terms of the current
+  /// interaction matrix (cylinder, sphere: from the image and the radius). Off
+  /// when only L at s_d is used. Default on.
+  void setCurrentDepthNeeded(bool needed) { current_depth_needed_ = needed; }
   /// s set from the geometry at cMo (for tests and for the linkage at s_d).
   virtual void setCurrentFromPose(const vpHomogeneousMatrix &cMo) = 0;
 
@@ -47,6 +51,9 @@ class FeatureBlock {
 
   /// Adds every (s, s_d) pair to the task; the block must outlive the task.
   virtual void addTo(TaskFunction &task) = 0;
+
+ protected:
+  bool current_depth_needed_ = true;
 };
 
 /// The feature block of a primitive. Throws std::invalid_argument for a

@@ -26,7 +26,9 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"iterations", outcome.iterations_done},
           {"feature_names", session.featureNames()},
           {"desired_features", session.s_d()},
-          {"converged", outcome.convergence_iteration.has_value() && !outcome.lost_at && failure.empty()},
+          // Converged: below the threshold at some iteration and still below it at the end.
+          {"converged", outcome.convergence_iteration.has_value() && !outcome.lost_at && failure.empty() &&
+                            outcome.final_err < task.control.convergence_threshold},
           {"convergence_iteration", optional(outcome.convergence_iteration)},
           {"convergence_threshold", task.control.convergence_threshold},
           {"final_err_norm", std::isfinite(outcome.final_err) ? nlohmann::json(outcome.final_err) : nlohmann::json()},

@@ -19,6 +19,9 @@ std::string baseName(const std::string &name) {
 }  // namespace
 
 ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatureStack(task.scene)) {
+  names_ = features_.names();
+  // Depth from the image and the known sizes only matters to a current interaction matrix.
+  for (auto &block : features_.blocks) block->setCurrentDepthNeeded(task.control.interaction != InteractionMode::Desired);
   setDesiredFeatures(task, features_);
   features_.addTo(function_);
   function_.setLambda(task.control.lambda);
@@ -80,13 +83,18 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
 void ServoSession::updateFeatures() {
   // Against the motion the applied velocity predicts (simulate), else against the previous frame.
   const std::vector<double> previous = motion_known_ && !predicted_.empty() ? predicted_ : features_.current();
-  for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
+  try {
+    for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
+  } catch (const std::exception &error) {
+    // A degenerate measurement (coincident limbs, a flat ellipse) is a loss, not a crash.
+    throw TrackingLost(std::string("the tracked image is degenerate: ") + error.what());
+  }
   if (!fresh_) checkJump(previous, features_.current());
   fresh_ = false;
 }
 
 void ServoSession::checkJump(const std::vector<double> &previous, const std::vector<double> &now) const {
-  const auto names = features_.names();
+  const auto &names = names_;
   const double px = task_.camera.cam.get_px();
   for (size_t i = 0; i < now.size(); ++i) {
     const std::string name = baseName(names[i]);
@@ -135,16 +143,8 @@ void ServoSession::applied(int iteration, const vpColVector &v) {
 }
 
 double ServoSession::errorNorm() const {
-  // ‖s − s_d‖ with line angles wrapped as vpFeatureLine::error does.
-  const auto s = features_.current(), s_d = features_.desired();
-  const auto names = features_.names();
-  double sum = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    double e = s[i] - s_d[i];
-    if (baseName(names[i]).rfind("theta", 0) == 0) e = std::remainder(e, 2 * M_PI);
-    sum += e * e;
-  }
-  return std::sqrt(sum);
+  // s − s_d of the last control(), as the features compute it (line angles wrapped).
+  return function_.error().frobeniusNorm();
 }
 
 void ServoSession::draw(vpImage<vpRGBa> &I) const {

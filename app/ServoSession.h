@@ -48,15 +48,14 @@ class ServoSession {
   /// the motion it predicts, else against the previous features.
   void setMotionKnown(bool known) { motion_known_ = known; }
 
-  std::vector<std::string> featureNames() const { return features_.names(); }
+  const std::vector<std::string> &featureNames() const { return names_; }
   std::vector<double> s() const { return features_.current(); }
   std::vector<double> s_d() const { return features_.desired(); }
+  /// ‖s − s_d‖ of the last control().
   double errorNorm() const;
   std::vector<double> groundTruth(const vpHomogeneousMatrix &cMo) { return features_.fromGeometry(cMo); }
   const LinkageAnalysis &linkage() const { return linkage_; }
   std::string phase(int iteration) const { return schedule_.phase(iteration); }
-  /// ∂ê1/∂t used by the last control() (empty without target-motion estimation).
-  vpColVector targetMotionEstimate() const { return estimator_ ? estimator_->rate() : vpColVector(); }
   void draw(vpImage<vpRGBa> &I) const;
 
  private:
@@ -65,6 +64,7 @@ class ServoSession {
 
   const Task &task_;
   FeatureStack features_;
+  std::vector<std::string> names_;
   TaskFunction function_;
   TrajectorySchedule schedule_;
   LinkageAnalysis linkage_;

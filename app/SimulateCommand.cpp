@@ -8,12 +8,12 @@
 
 
 #include <visp3/core/vpImageConvert.h>
-#include <visp3/io/vpImageIo.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
 #include "Cli.h"
 #include "Commands.h"
 #include "DesiredFeatures.h"
+#include "FrameWriter.h"
 #include "FeatureBlocks.h"
 #include "Progress.h"
 #include "Renderer.h"
@@ -42,13 +42,16 @@ void checkSimulatable(const Task &task) {
   }
 }
 
-void saveFrame(const vpImage<unsigned char> &I, const ServoSession &session, const std::string &dir, int iteration) {
-  vpImage<vpRGBa> annotated;
-  vpImageConvert::convert(I, annotated);
-  session.draw(annotated);
-  char name[64];
-  std::snprintf(name, sizeof name, "frame.%04d.png", iteration);
-  vpImageIo::write(annotated, (std::filesystem::path(dir) / name).string());
+/// What the camera really does with T_c: vpSimulatorCamera scales a velocity
+/// beyond its limits down (1 m/s, 90°/s). The schedule, the target-motion
+/// estimate and the jump check must hear of the velocity applied.
+vpColVector saturated(const vpSimulatorCamera &robot, const vpColVector &v) {
+  vpColVector v_max(6);
+  for (int i = 0; i < 3; ++i) {
+    v_max[i] = robot.getMaxTranslationVelocity();
+    v_max[i + 3] = robot.getMaxRotationVelocity();
+  }
+  return vpRobot::saturateVelocities(v, v_max);
 }
 
 }  // namespace
@@ -70,8 +73,7 @@ int runSimulate(const SimulateOptions &options) {
 
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
-  const std::string frames_dir = (std::filesystem::path(options.out_dir) / "frames").string();
-  if (options.save_frames > 0) std::filesystem::create_directories(frames_dir);
+  FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
 
   vpSimulatorCamera robot;
   robot.setSamplingTime(task.control.dt);
@@ -137,11 +139,17 @@ int runSimulate(const SimulateOptions &options) {
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
-      if (options.save_frames > 0 && k % options.save_frames == 0) saveFrame(I, session, frames_dir, k);
+      if (frames.wants(k)) {
+        vpImage<vpRGBa> annotated;
+        vpImageConvert::convert(I, annotated);
+        session.draw(annotated);
+        frames.write(k, annotated);
+      }
       progress.update(k, row.err_norm, session.phase(k));
 
-      robot.setVelocity(vpRobot::CAMERA_FRAME, v);
-      session.applied(k, v);
+      const vpColVector applied = saturated(robot, v);
+      robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
+      session.applied(k, applied);
     }
   } catch (const std::exception &error) {
     progress.finish();

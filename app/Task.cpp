@@ -27,7 +27,9 @@ class Reader {
     throw ConfigError(source_, keyPath(key), message);
   }
 
-  bool has(const std::string &key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+  bool has(const std::string &key) const {
+    return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+  }
 
   /// Rejects keys outside `allowed`, to catch typos.
   void onlyKeys(const std::set<std::string> &allowed) const {
@@ -62,7 +64,17 @@ class Reader {
     const auto v = get<std::vector<double>>(key);
     if (v.size() != size)
       fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    for (double x : v)
+      if (!std::isfinite(x)) fail(key, "expected finite numbers");
     return v;
+  }
+  /// A whole number in [1, max]: a fraction would be truncated, a huge size would not fit.
+  int positiveInt(const std::string &key, int fallback, int max = 1 << 20) const {
+    if (!has(key)) return fallback;
+    const double value = get<double>(key);
+    if (!(value >= 1 && value <= max && std::floor(value) == value))
+      fail(key, "expected a whole number from 1 to " + std::to_string(max) + " (got " + node_[key].as<std::string>() + ")");
+    return static_cast<int>(value);
   }
   Vec3 unitVector(const std::string &key) const {
     const auto v = vector(key, 3);
@@ -179,14 +191,15 @@ Primitive readPrimitive(const Reader &r) {
 }
 
 CameraSpec readCamera(const Reader &r, const std::string &base_dir) {
+  if (!r.node().IsMap()) r.fail("", "expected a map of camera keys (px, py, u0, v0 or xml, name)");
   CameraSpec spec;
   if (r.has("xml")) {
     r.onlyKeys({"xml", "name", "width", "height"});
     std::filesystem::path file = r.get<std::string>("xml");
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
     if (!std::filesystem::exists(file)) r.fail("xml", "no such file: " + file.string());
-    spec.width = static_cast<unsigned>(r.positive("width", 640));
-    spec.height = static_cast<unsigned>(r.positive("height", 480));
+    spec.width = static_cast<unsigned>(r.positiveInt("width", 640, 1 << 15));
+    spec.height = static_cast<unsigned>(r.positiveInt("height", 480, 1 << 15));
     const std::string name = r.get<std::string>("name", std::string("Camera"));
     vpXmlParserCamera parser;
     // Distortion is used when the file has it; ViSP picks the model we ask for.
@@ -205,8 +218,8 @@ CameraSpec readCamera(const Reader &r, const std::string &base_dir) {
   r.onlyKeys({"px", "py", "u0", "v0", "kud", "kdu", "width", "height"});
   const double px = r.positive("px"), py = r.positive("py");
   const double u0 = r.get<double>("u0"), v0 = r.get<double>("v0");
-  spec.width = static_cast<unsigned>(r.positive("width", 640));
-  spec.height = static_cast<unsigned>(r.positive("height", 480));
+  spec.width = static_cast<unsigned>(r.positiveInt("width", 640, 1 << 15));
+  spec.height = static_cast<unsigned>(r.positiveInt("height", 480, 1 << 15));
   if (r.has("kud") || r.has("kdu")) {
     spec.cam.initPersProjWithDistortion(px, py, u0, v0, r.get<double>("kud", 0.0), r.get<double>("kdu", 0.0));
     spec.distorted = true;
@@ -231,8 +244,7 @@ ControlSpec readControl(const Reader &r) {
   else if (interaction == "mean") c.interaction = InteractionMode::Mean;
   else r.fail("interaction", "expected desired, current or mean (got '" + interaction + "')");
   c.dt = r.positive("dt", c.dt);
-  c.iterations = r.get<int>("iterations", c.iterations);
-  if (c.iterations <= 0) r.fail("iterations", "must be a positive integer");
+  c.iterations = r.positiveInt("iterations", c.iterations, 100000000);
   c.convergence_threshold = r.positive("convergence_threshold", c.convergence_threshold);
   if (r.has("W")) {
     const auto rows = r.get<std::vector<std::vector<double>>>("W");
@@ -297,11 +309,11 @@ TrackerSpec readTracker(const Reader &r) {
   TrackerSpec t;
   if (!r.node().IsDefined()) return t;
   r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px", "max_jump_deg"});
-  t.range = static_cast<int>(r.positive("range", t.range));
+  t.range = r.positiveInt("range", t.range, 100);
   t.threshold = r.positive("threshold", t.threshold);
-  t.sample_step = static_cast<int>(r.positive("sample_step", t.sample_step));
-  t.mask_size = static_cast<int>(r.positive("mask_size", t.mask_size));
-  t.ellipse_sample_step = static_cast<int>(r.positive("ellipse_sample_step", t.ellipse_sample_step));
+  t.sample_step = r.positiveInt("sample_step", t.sample_step, 1000);
+  t.mask_size = r.positiveInt("mask_size", t.mask_size, 31);
+  t.ellipse_sample_step = r.positiveInt("ellipse_sample_step", t.ellipse_sample_step, 90);
   t.max_jump_px = r.positive("max_jump_px", t.max_jump_px);
   t.max_jump_deg = r.positive("max_jump_deg", t.max_jump_deg);
   return t;
@@ -365,23 +377,39 @@ double distanceToLine(const vpColVector &p, const Vec3 &point, const Vec3 &axis)
   return d.frobeniusNorm();
 }
 
-/// The camera must see every solid from outside, and in front of it.
-void checkCameraOutsideSolids(const Task &task, const vpHomogeneousMatrix &cMo, const std::string &key) {
-  const vpHomogeneousMatrix oMc = cMo.inverse();
-  const vpColVector camera_in_object = oMc.getTranslationVector();
-  for (size_t k = 0; k < task.scene.size(); ++k) {
-    const std::string where = "scene[" + std::to_string(k) + "]";
-    if (const auto *c = std::get_if<CylinderPrimitive>(&task.scene[k])) {
+vpColVector inCamera(const vpHomogeneousMatrix &cMo, const Vec3 &p) {
+  vpColVector o(4, 1.0);
+  for (int i = 0; i < 3; ++i) o[i] = p[i];
+  return cMo * o;
+}
+
+/// The camera must see every primitive from outside it and in front of it, and
+/// must not lie on a line (its image would be a point). `scene_key` names the
+/// list checked ("scene" or "render.scene"), `pose_key` the pose.
+void checkVisible(const Task &task, const std::vector<Primitive> &scene, const vpHomogeneousMatrix &cMo,
+                  const std::string &pose_key, const std::string &scene_key) {
+  const vpColVector camera_in_object = cMo.inverse().getTranslationVector();
+  for (size_t k = 0; k < scene.size(); ++k) {
+    const std::string where = scene_key + "[" + std::to_string(k) + "]";
+    auto fail = [&](const std::string &what) { throw ConfigError(task.source, pose_key, what + " (" + where + ")"); };
+    auto inFront = [&](const Vec3 &p) { return inCamera(cMo, p)[2] > 1e-6; };
+    if (const auto *c = std::get_if<CylinderPrimitive>(&scene[k])) {
       if (distanceToLine(camera_in_object, c->point, c->axis) <= c->radius * 1.0001)
-        throw ConfigError(task.source, key, "the camera is inside the cylinder " + where);
-    } else if (const auto *s = std::get_if<SpherePrimitive>(&task.scene[k])) {
+        fail("the camera is inside the cylinder");
+      if (!inFront(c->point)) fail("the camera looks away from the cylinder");
+    } else if (const auto *s = std::get_if<SpherePrimitive>(&scene[k])) {
       vpColVector d(3);
       for (int i = 0; i < 3; ++i) d[i] = camera_in_object[i] - s->center[i];
-      if (d.frobeniusNorm() <= s->radius * 1.0001)
-        throw ConfigError(task.source, key, "the camera is inside the sphere " + where);
-      vpColVector center(4, 1.0);
-      for (int i = 0; i < 3; ++i) center[i] = s->center[i];
-      if ((cMo * center)[2] <= 0) throw ConfigError(task.source, key, "the sphere " + where + " is behind the camera");
+      if (d.frobeniusNorm() <= s->radius * 1.0001) fail("the camera is inside the sphere");
+      if (!inFront(s->center)) fail("the camera looks away from the sphere");
+    } else if (const auto *q = std::get_if<SquarePrimitive>(&scene[k])) {
+      for (const auto &corner : squareCorners(*q))
+        if (!inFront(corner)) fail("a corner is behind the camera: the camera does not see all of the square");
+    } else if (const auto *p = std::get_if<PointPrimitive>(&scene[k])) {
+      if (!inFront(p->position)) fail("the point is behind the camera");
+    } else if (const auto *l = std::get_if<LinePrimitive>(&scene[k])) {
+      if (l->geometry && distanceToLine(camera_in_object, l->point, l->direction) < 1e-6)
+        fail("the camera lies on the line");
     }
   }
 }
@@ -440,8 +468,11 @@ Task parseTask(const std::string &yaml_text, const std::string &source, const st
   if (!task.cdMo && !task.desired_features)
     r.fail("pose.desired", "missing key (give pose.desired or desired_features)");
 
-  if (task.cdMo) checkCameraOutsideSolids(task, *task.cdMo, "pose.desired");
-  if (task.cMo) checkCameraOutsideSolids(task, *task.cMo, "pose.initial");
+  for (const auto &[pose, key] : {std::pair{task.cdMo, "pose.desired"}, std::pair{task.cMo, "pose.initial"}}) {
+    if (!pose) continue;
+    checkVisible(task, task.scene, *pose, key, "scene");
+    if (!task.render.scene.empty()) checkVisible(task, task.render.scene, *pose, key, "render.scene");
+  }
   return task;
 }
 

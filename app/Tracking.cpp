@@ -237,25 +237,35 @@ class EllipseTracker : public PrimitiveTracker {
       throw TrackingLost("ellipse: only " + std::to_string(sites) + " moving-edge sites left of " +
                          std::to_string(initial_sites_));
     checkInImage(I);
-    measure(I);
-    // Sites left on one arc only make a poorly conditioned fit: sample the
-    // whole contour again from the ellipse just measured, and measure again.
-    if (sites < kResampleFraction * initial_sites_ && measurement_.ellipse) {
-      restartAt(I, *measurement_.ellipse);
-      measure(I);
+    // Restart ViSP's tracker from the refined ellipse, at most once a frame,
+    // when it strays from it (vpMeEllipse drifts when its whole-pixel sites
+    // bias its own fit: small ellipses slowly shrink onto the shading), or
+    // when sites are left on one arc only (a poorly conditioned fit): the
+    // whole contour is then sampled again.
+    const bool strays = measure(I);
+    const bool one_arc = sites < kResampleFraction * initial_sites_;
+    if (measurement_.ellipse && (strays || one_arc)) {
+      const ImageMeasurement refined = measurement_;
+      restartAt(I, *refined.ellipse);
+      // A drift is the tracker's problem, not the measurement's: keep it; an
+      // arc-only fit is measured again on the resampled contour.
+      if (one_arc) measure(I);
+      else measurement_ = refined;
     }
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
 
  private:
-  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted again.
-  void measure(const vpImage<unsigned char> &I) {
-    measurement_ = visp();
+  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
+  /// again. Returns whether ViSP's own ellipse strays from the refined one.
+  bool measure(const vpImage<unsigned char> &I) {
+    const ImageMeasurement tracked = visp();
+    measurement_ = tracked;
     const vpImagePoint c = ellipse_->getCenter();
     const vpColVector n = ellipse_->get_nij();
     const double det = n[0] * n[2] - n[1] * n[1];
-    if (!(det > 0)) return;
+    if (!(det > 0)) return false;
     std::vector<vpImagePoint> edges;
     for (const auto &site : goodSites(ellipse_->getMeList())) {
       // Normal of the conic (p − c)ᵀ Σ⁻¹ (p − c) = 4 at p: Σ⁻¹ (p − c).
@@ -266,16 +276,12 @@ class EllipseTracker : public PrimitiveTracker {
       if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
     }
     const auto fitted = fitEllipse(edges, cam_);
-    if (!fitted) return;
+    if (!fitted) return false;
     measurement_.ellipse = *fitted;
-    // vpMeEllipse (3.5.0) drifts when its whole-pixel sites bias its own fit
-    // (on small ellipses it slowly shrinks onto the shading): when it strays
-    // from the refined ellipse, restart it there.
-    const ImageEllipse visp_ellipse = *visp().ellipse;
-    const double px = cam_.get_px();
-    const double centre_gap = px * std::hypot(fitted->xc - visp_ellipse.xc, fitted->yc - visp_ellipse.yc);
+    const ImageEllipse &visp_ellipse = *tracked.ellipse;
+    const double centre_gap = cam_.get_px() * std::hypot(fitted->xc - visp_ellipse.xc, fitted->yc - visp_ellipse.yc);
     const double size_gap = std::fabs((fitted->n20 + fitted->n02) / (visp_ellipse.n20 + visp_ellipse.n02) - 1);
-    if (centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction) restartAt(I, *fitted);
+    return centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction;
   }
 
   void restartAt(const vpImage<unsigned char> &I, const ImageEllipse &e) {

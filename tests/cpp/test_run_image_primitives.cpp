@@ -35,7 +35,8 @@ TEST(RunImagePrimitives, LineFromInitPointsOnACylinderLimb) {
   scene << "  - {type: line, init: [[" << seed.lines[0][0].get_u() << ", " << seed.lines[0][0].get_v() << "], ["
         << seed.lines[0][1].get_u() << ", " << seed.lines[0][1].get_v() << "]]}\n";
   // s_d near limb 1 so that (ρ, θ) is aligned like the ground truth.
-  const std::string task = writeFile(dir / "task.yaml", imageOnlyTask(scene.str(), {truth[0][0], truth[0][1]}));
+  // desired_features are in the task file's units: θ in degrees.
+  const std::string task = writeFile(dir / "task.yaml", imageOnlyTask(scene.str(), {truth[0][0], vpMath::deg(truth[0][1])}));
   RunOptions o;
   o.task_path = task;
   o.images = dir / "seq/frame.%04d.png";

@@ -79,11 +79,6 @@ const std::string &simulated(const std::string &task) {
   return done[task] = error ? mine : cache;
 }
 
-double maxOver(const Log &log, int from, int to, const std::function<double(size_t)> &f) {
-  double m = 0;
-  for (int k = from; k < to; ++k) m = std::max(m, f(k));
-  return m;
-}
 
 }  // namespace
 

@@ -73,12 +73,14 @@ void TaskFunction::validateW() {
   // Ker W = Ker L (eq. 10) ⇔ both have the same row-space projector.
   const vpMatrix L_d = desiredInteractionMatrix();
   const vpMatrix P_W = Wpinv * W;
-  const vpMatrix P_L = L_d.pseudoInverse(kSingularThreshold) * L_d;
+  vpMatrix L_d_pinv;
+  const unsigned int rank_L = L_d.pseudoInverse(L_d_pinv, kSingularThreshold);
+  const vpMatrix P_L = L_d_pinv * L_d;
   const double gap = (P_W - P_L).frobeniusNorm();
   if (gap > 1e-6) {
     std::ostringstream msg;
     msg << "Ker W differs from Ker L at s_d (eq. 10): the projectors differ by " << gap
-        << " (Frobenius); W needs rank " << L_d.getRows() << " and the same kernel as L";
+        << " (Frobenius); W needs rank " << rank_L << " and the same kernel as L";
     throw std::invalid_argument(msg.str());
   }
 }
