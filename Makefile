@@ -42,7 +42,8 @@ test-python:
 demo: app
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
 
-bench: app
+bench: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo test_renderer
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:

@@ -408,9 +408,8 @@ void Renderer::applyBlur() {
   }
 }
 
-/// Adds Gaussian noise drawn from the renderer's mt19937 by Marsaglia's polar
-/// method, two values per accepted pair (std::normal_distribution is about
-/// twice as slow, and a frame needs width * height values).
+/// Gaussian noise: a frame needs width × height values, so they come from a
+/// quantile table, five per 64-bit draw of the renderer's mt19937_64.
 namespace {
 
 /// Φ⁻¹((k + ½)/n) for k = 0 … n−1: drawing a level uniformly gives a

@@ -9,7 +9,7 @@
 namespace primservo {
 
 RunLog::RunLog(const std::string &out_dir, size_t feature_count, bool simulate)
-    : dir_(out_dir), feature_count_(feature_count), simulate_(simulate) {
+    : feature_count_(feature_count), simulate_(simulate) {
   std::error_code error;
   std::filesystem::create_directories(out_dir, error);
   if (error) throw std::invalid_argument("--out " + out_dir + ": cannot create the folder (" + error.message() + ")");

@@ -30,10 +30,8 @@ class RunLog {
   /// naming the folder when it cannot be written.
   RunLog(const std::string &out_dir, size_t feature_count, bool simulate);
   void write(const LogRow &row);
-  const std::string &dir() const { return dir_; }
 
  private:
-  std::string dir_;
   size_t feature_count_;
   bool simulate_;
   std::ofstream csv_;

@@ -3,6 +3,13 @@
 # stages and of whole runs. The machine is shared: read medians and ratios.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+BUILD_DIR=$(dirname "${1:-build/primservo}")
+if [ -x "$BUILD_DIR/tests/test_renderer" ]; then
+  echo "== renderer (median of 60 frames each)"
+  "$BUILD_DIR/tests/test_renderer" --gtest_also_run_disabled_tests --gtest_filter='*Benchmark*' | grep -A6 "median render"
+  echo
+fi
+echo "== closed loop (per-iteration medians from summary.json)"
 exec python3 - "${1:-build/primservo}" "${RUNS:-5}" <<'PY'
 import json, statistics, subprocess, sys, tempfile, time
 

@@ -97,3 +97,48 @@ TEST(Cli, SecondaryTaskOnAConstrainedAxisIsBadInput) {
   EXPECT_NE(r.err.find("secondary[0].axis"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rigid"), std::string::npos) << r.err;
 }
+
+TEST(Cli, DegenerateTasksAreBadInputNotCrashes) {
+  // Each of these once escaped as exit 1 (or worse, was accepted).
+  const std::string camera = "camera: {px: 800, py: 800, u0: 320, v0: 240, width: 640, height: 480}\n";
+  const std::string sphere = "scene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.02}\n";
+  struct Case {
+    const char *name;
+    std::string yaml;
+    const char *key;
+  };
+  const Case cases[] = {
+      {"scalar_camera", "camera: 5\n" + sphere + "pose: {desired: [0, 0, 1, 0, 0, 0]}\n", "camera"},
+      {"point_behind", camera + "scene:\n  - {type: point, position: [0, 0, 0]}\n  - {type: point, position: [0.1, 0, 0]}\n"
+                                "pose: {desired: [0, 0, -1, 0, 0, 0]}\n", "pose.desired"},
+      {"on_the_line", camera + "scene:\n  - {type: line, point: [0, 0, 0], direction: [1, 0, 0]}\n"
+                               "pose: {desired: [0, 0, 0, 0, 0, 0]}\n", "pose.desired"},
+      {"nan_pose", camera + sphere + "pose: {desired: [0, 0, .nan, 0, 0, 0]}\n", "pose.desired"},
+      {"cylinder_behind", camera + "scene:\n  - {type: cylinder, axis: [0, 1, 0], point: [0, 0, 0], radius: 0.04}\n"
+                                   "pose: {desired: [0, 0, -1, 0, 0, 0], initial: [0, 0, -1, 0, 0, 0]}\n", "pose.desired"},
+      {"square_behind", camera + "scene:\n  - {type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.2}\n"
+                                 "pose: {desired: [0, 0, -0.8, 0, 0, 0]}\n", "pose.desired"},
+      {"render_scene_inside", camera + sphere + "pose: {desired: [0, 0, 0.5, 0, 0, 0], initial: [0, 0, 0.6, 0, 0, 0]}\n"
+                                       "render: {scene: [{radius: 1}]}\n", "pose.desired"},
+      {"fraction_step", camera + sphere + "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\ntracker: {sample_step: 0.5}\n",
+       "tracker.sample_step"},
+      {"huge_width", "camera: {px: 800, py: 800, u0: 320, v0: 240, width: 5000000000, height: 480}\n" + sphere +
+                         "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\n", "camera.width"},
+  };
+  for (const auto &c : cases) {
+    const auto r = runPrimservo("linkage " + writeTask(std::string("degenerate_") + c.name, c.yaml) + " --json");
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(lineCount(r.err), 1u) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.key), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.name << " wrote to stdout: " << r.out;
+  }
+}
+
+TEST(Cli, NumericOptionsSayWhatTheyExpect) {
+  for (const std::string option : {"--iterations 0", "--iterations abc", "--save-frames -1"}) {
+    const auto r = runPrimservo("simulate " + shippedTask("sphere") + " --out " + ::testing::TempDir() + "opt " + option);
+    EXPECT_EQ(r.status, 2) << option;
+    EXPECT_NE(r.err.find("expected a whole number"), std::string::npos) << option << ": " << r.err;
+    EXPECT_LT(r.err.size(), 400u) << option << ": " << r.err;
+  }
+}

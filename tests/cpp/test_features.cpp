@@ -492,9 +492,28 @@ TEST(SphereFeature, MuIsTwiceTheSumOfViSPMomentsAndSelectionsPickRows)
 
 TEST(SphereFeature, InteractionWithoutDepthThrows)
 {
+  primservo::SphereFeature fresh;
+  EXPECT_THROW(fresh.interaction(), vpException);
+  // A tracked ellipse gives no depth: building from one clears a depth set before.
   primservo::SphereFeature sf;
-  sf.buildFrom(0.0, 0.0, 0.001, 0.0, 0.001 / 4, 0.0);
-  sf.init();
+  sf.buildFrom(0.0, 0.0, 0.001, 0.0, 0.0, 0.0, 0.0, 2.0);
+  EXPECT_NO_THROW(sf.interaction());
+  vpImage<unsigned char> I(480, 640, 60);
+  for (unsigned i = 0; i < 480; ++i)
+    for (unsigned j = 0; j < 640; ++j)
+      if (std::hypot(j - 320.0, i - 240.0) < 40) I[i][j] = 200;
+  vpMe me;
+  me.setRange(10);
+  me.setThreshold(15000);
+  me.setSampleStep(6);
+  vpMeEllipse ellipse;
+  ellipse.setMe(&me);
+  ellipse.setDisplay(vpMeSite::NONE);
+  vpColVector param(5);
+  param[0] = 320, param[1] = 240, param[2] = 400, param[3] = 0, param[4] = 400;
+  ellipse.initTracking(I, param);
+  vpCameraParameters cam(800, 800, 320, 240);
+  sf.buildFrom(cam, ellipse);
   EXPECT_THROW(sf.interaction(), vpException);
 }
 

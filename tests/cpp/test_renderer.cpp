@@ -605,7 +605,8 @@ double medianRenderMs(const std::vector<Primitive> &scene, const vpHomogeneousMa
   return ms[ms.size() / 2];
 }
 
-TEST(RendererBenchmark, PrintsMedianRenderTime) {
+// A benchmark, not a test: `make bench` runs it (disabled in ctest).
+TEST(RendererBenchmark, DISABLED_PrintsMedianRenderTime) {
   SpherePrimitive sphere;
   sphere.radius = 0.018;
   const vpHomogeneousMatrix cylinder_pose = pose(0.05, -0.02, 1.0, 10, 5, 20);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace primservo {
 namespace {
@@ -181,6 +182,10 @@ vpMatrix LinkageAnalysis::kernel() const {
 }
 
 LinkageAnalysis analyseLinkage(const vpMatrix &L, double relative_threshold) {
+  for (unsigned int i = 0; i < L.getRows(); ++i)
+    for (unsigned int j = 0; j < L.getCols(); ++j)
+      if (!std::isfinite(L[i][j]))
+        throw std::invalid_argument("the interaction matrix is not finite (a primitive seen edge-on or through the optical centre?)");
   LinkageAnalysis result;
   vpMatrix K, row_space;
   kernelAndRowSpace(L, relative_threshold, K, row_space, result.rank);

@@ -77,6 +77,7 @@ void SphereFeature::buildFrom(const vpCameraParameters &cam, const vpMeEllipse &
   const vpColVector nij = ellipse.get_nij();
   const double px = cam.get_px(), py = cam.get_py();
   setEllipse(xc, yc, nij[0] / (px * px), nij[1] / (px * py), nij[2] / (py * py));
+  flags[kDepthFlag] = false;  // the image alone does not give the depth: set it again
 }
 
 void SphereFeature::buildFrom(double xc, double yc, double n20, double n11, double n02, double A, double B, double C)

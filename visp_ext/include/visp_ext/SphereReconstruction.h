@@ -8,8 +8,8 @@
   Sigma = [[n20, n11], [n11, n02]] (n_ij = mu_ij/area), the ellipse is
   (p - c)^T Q (p - c) = 1 with Q = Sigma^-1 / 4, i.e. P^T M P = 0 for P = (x, y, 1):
   M = [[Q, -Q c], [-c^T Q, c^T Q c - 1]].
-  The cone is M ∝ u u^T - cos^2(alpha) I with u the unit direction of the
-  centre and alpha the half-angle: the eigenvalue of M of its own sign has
+  The cone is M ∝ cos^2(alpha) I - u u^T with u the unit direction of the
+  centre and alpha the half-angle: the one negative eigenvalue of M has
   eigenvector u, the ratio of the eigenvalues is -tan^2(alpha), and the centre
   is (r / sin(alpha)) u with u_z > 0. Exact, at any pose.
 */
