@@ -64,6 +64,12 @@ int runCli(int argc, char **argv) {
       "Exit status: 0 success, 2 bad input, 3 tracking lost, 1 anything else.",
       "primservo"};
   app.require_subcommand(1);
+  app.footer(
+      "\nExamples:\n"
+      "  primservo linkage data/tasks/cylinder.yaml            what the task constrains (--json for tools)\n"
+      "  primservo simulate data/tasks/cylinder.yaml --out out/cylinder   the paper's Fig. 2 experiment\n"
+      "  primservo run task.yaml --images 'seq/image.%04d.png' --out out/seq   your own recording\n"
+      "Task file keys and outputs: README.md.");
   app.set_version_flag("--version", "primservo 0.1.0");
 
   LinkageOptions linkage;
