@@ -111,6 +111,50 @@ double ellipseResidual(const DetectedEllipse &e, const std::vector<cv::Point> &p
   return std::sqrt(sum / points.size());
 }
 
+/// Convex four-corner polygons approximating the edge contours (a square seen
+/// in perspective), the largest first, away from the image border.
+std::vector<std::array<vpImagePoint, 4>> findQuadrilaterals(const cv::Mat &edges, unsigned width, unsigned height) {
+  cv::Mat closed;
+  cv::morphologyEx(edges, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(closed, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<std::pair<double, std::array<vpImagePoint, 4>>> found;
+  for (const auto &contour : contours) {
+    const double length = cv::arcLength(contour, true);
+    if (length < 120) continue;
+    std::vector<cv::Point> polygon;
+    cv::approxPolyDP(contour, polygon, 0.03 * length, true);
+    if (polygon.size() != 4 || !cv::isContourConvex(polygon)) continue;
+    const double area = cv::contourArea(polygon);
+    if (area < 900) continue;
+    bool inside = true;
+    std::array<vpImagePoint, 4> corners;
+    for (int k = 0; k < 4; ++k) {
+      corners[k].set_uv(polygon[k].x, polygon[k].y);
+      inside = inside && polygon[k].x > kSeedMargin && polygon[k].y > kSeedMargin &&
+               polygon[k].x < width - 1 - kSeedMargin && polygon[k].y < height - 1 - kSeedMargin;
+    }
+    if (inside) found.push_back({area, corners});
+  }
+  std::sort(found.begin(), found.end(), [](const auto &a, const auto &b) { return a.first > b.first; });
+  // A closed edge yields an inner and an outer contour of nearly the same polygon: keep one.
+  std::vector<std::array<vpImagePoint, 4>> quadrilaterals;
+  for (const auto &[area, corners] : found) {
+    bool duplicate = false;
+    for (const auto &q : quadrilaterals) {
+      double gap = 0;
+      for (const auto &c : corners) {
+        double nearest = INFINITY;
+        for (const auto &d : q) nearest = std::min(nearest, vpImagePoint::distance(c, d));
+        gap = std::max(gap, nearest);
+      }
+      duplicate = duplicate || gap < 6;
+    }
+    if (!duplicate) quadrilaterals.push_back(corners);
+  }
+  return quadrilaterals;
+}
+
 /// Ellipses fitted to the edge contours, the best first (most points on the ellipse, small residual).
 std::vector<DetectedEllipse> findEllipses(const cv::Mat &edges, unsigned width, unsigned height) {
   std::vector<std::vector<cv::Point>> contours;
@@ -172,8 +216,10 @@ Detector::Detector(const vpImage<unsigned char> &I) : width_(I.getWidth()), heig
   cv::Canny(smooth, edges, kCannyLow, kCannyHigh, 3, true);
   lines_ = findLines(edges, width_, height_);
   ellipses_ = findEllipses(edges, width_, height_);
+  quadrilaterals_ = findQuadrilaterals(edges, width_, height_);
   line_taken_.assign(lines_.size(), false);
   ellipse_taken_.assign(ellipses_.size(), false);
+  quadrilateral_taken_.assign(quadrilaterals_.size(), false);
 }
 
 const DetectedLine &Detector::takeLine(size_t k) {
@@ -235,6 +281,21 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
     description = "limbs " + format("(%.1f, %.1f)-(%.1f, %.1f)", l1.a.get_u(), l1.a.get_v(), l1.b.get_u(), l1.b.get_v()) +
                   " and " + format("(%.1f, %.1f)-(%.1f, %.1f)", l2.a.get_u(), l2.a.get_v(), l2.b.get_u(), l2.b.get_v());
     return seed;
+  }
+  if (std::holds_alternative<SquarePrimitive>(primitive)) {
+    for (size_t k = 0; k < quadrilaterals_.size(); ++k) {
+      if (quadrilateral_taken_[k]) continue;
+      quadrilateral_taken_[k] = true;
+      const auto &q = quadrilaterals_[k];
+      nlohmann::json corners = nlohmann::json::array();
+      for (const auto &c : q) corners.push_back({c.get_u(), c.get_v()});
+      record["corners"] = corners;
+      description = "quadrilateral " + format("(%.1f, %.1f) (%.1f, %.1f)", q[0].get_u(), q[0].get_v(), q[1].get_u(),
+                                              q[1].get_v()) +
+                    format(" (%.1f, %.1f) (%.1f, %.1f)", q[2].get_u(), q[2].get_v(), q[3].get_u(), q[3].get_v());
+      return seedFromCorners(q);
+    }
+    throw DetectionFailed("no convex four-cornered contour found (a square's outline)");
   }
   if (std::holds_alternative<SpherePrimitive>(primitive) || std::holds_alternative<EllipsePrimitive>(primitive)) {
     for (size_t k = 0; k < ellipses_.size(); ++k) {

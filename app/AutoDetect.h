@@ -56,7 +56,7 @@ class Detector {
   /// Finds the edges, segments and contours of the frame once.
   explicit Detector(const vpImage<unsigned char> &I);
 
-  /// The seed of one primitive (line, cylinder, sphere or ellipse), with a
+  /// The seed of one primitive (line, cylinder, square, sphere or ellipse), with a
   /// one-line description and a JSON record of what was found. Throws DetectionFailed.
   TrackerSeed detect(const Primitive &primitive, std::string &description, nlohmann::json &record);
 
@@ -70,7 +70,8 @@ class Detector {
   unsigned width_, height_;
   std::vector<DetectedLine> lines_;        ///< by decreasing support
   std::vector<DetectedEllipse> ellipses_;  ///< by decreasing quality
-  std::vector<bool> line_taken_, ellipse_taken_;
+  std::vector<std::array<vpImagePoint, 4>> quadrilaterals_;  ///< convex four-corner contours, largest first
+  std::vector<bool> line_taken_, ellipse_taken_, quadrilateral_taken_;
 };
 
 }  // namespace primservo

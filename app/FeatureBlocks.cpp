@@ -1,5 +1,6 @@
 #include "FeatureBlocks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -175,7 +176,9 @@ class LinesBlock : public FeatureBlock {
  public:
   LinesBlock(std::vector<vpLine> lines, std::vector<std::string> names, bool geometry)
       : lines_(std::move(lines)), names_(std::move(names)), geometry_(geometry),
-        current_(names_.size() / 2), desired_(names_.size() / 2), planes_(names_.size() / 2) {}
+        current_(names_.size() / 2), desired_(names_.size() / 2), planes_(names_.size() / 2) {
+    for (size_t k = 0; k < current_.size(); ++k) order_.push_back(k);
+  }
 
   std::vector<std::string> names() const override { return names_; }
 
@@ -212,12 +215,19 @@ class LinesBlock : public FeatureBlock {
     for (size_t k = 0; k < lines_.size(); ++k) m.lines.push_back({values[2 * k], values[2 * k + 1]});
     return m;
   }
+  void matchOnNextUpdate() override { rematch_ = true; }
+
   void setCurrentFromImage(const ImageMeasurement &m) override {
     expectLines(m, current_.size(), "this primitive");
+    if (rematch_) {
+      order_ = bestMatch(m);
+      rematch_ = false;
+    }
     for (size_t k = 0; k < current_.size(); ++k) {
       // The depth terms stay those of s_d: a line alone does not give its depth.
       const auto &p = planes_[k];
-      current_[k].buildFrom(m.lines[k].rho, m.lines[k].theta, p[0], p[1], p[2], p[3]);
+      const ImageLine &line = m.lines[order_[k]];
+      current_[k].buildFrom(line.rho, line.theta, p[0], p[1], p[2], p[3]);
       alignLineToReference(current_[k], desired_[k]);
     }
   }
@@ -258,9 +268,29 @@ class LinesBlock : public FeatureBlock {
     return values;
   }
 
+  /// The assignment of measured lines to desired ones with the smallest
+  /// Σ (ρ − ρ_d)² + (θ − θ_d)², each line in its representation nearest s_d.
+  std::vector<size_t> bestMatch(const ImageMeasurement &m) const {
+    std::vector<size_t> order(current_.size()), best;
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    double best_cost = INFINITY;
+    do {
+      double cost = 0;
+      for (size_t k = 0; k < order.size(); ++k) {
+        double rho = m.lines[order[k]].rho, theta = m.lines[order[k]].theta;
+        alignLineToReference(rho, theta, desired_[k].getRho(), desired_[k].getTheta());
+        cost += std::pow(rho - desired_[k].getRho(), 2) + std::pow(theta - desired_[k].getTheta(), 2);
+      }
+      if (cost < best_cost) best_cost = cost, best = order;
+    } while (std::next_permutation(order.begin(), order.end()));
+    return best;
+  }
+
   std::vector<vpLine> lines_;
   std::vector<std::string> names_;
   bool geometry_;
+  bool rematch_ = false;
+  std::vector<size_t> order_;  ///< measured line feeding each feature line
   std::vector<vpFeatureLine> current_, desired_;
   std::vector<std::array<double, 4>> planes_;
 };

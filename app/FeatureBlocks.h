@@ -43,6 +43,9 @@ class FeatureBlock {
   /// interaction matrix (cylinder, sphere: from the image and the radius). Off
   /// when only L at s_d is used. Default on.
   void setCurrentDepthNeeded(bool needed) { current_depth_needed_ = needed; }
+  /// The next measurement comes from trackers started in an unknown order
+  /// (image points, detection): match its lines to the desired ones once.
+  virtual void matchOnNextUpdate() {}
   /// s set from the geometry at cMo (for tests and for the linkage at s_d).
   virtual void setCurrentFromPose(const vpHomogeneousMatrix &cMo) = 0;
 

@@ -34,15 +34,16 @@ const std::optional<ImageInit> &initOf(const Primitive &p) {
   if (const auto *s = std::get_if<SpherePrimitive>(&p)) return s->init;
   if (const auto *l = std::get_if<LinePrimitive>(&p)) return l->init;
   if (const auto *e = std::get_if<EllipsePrimitive>(&p)) return e->init;
+  if (const auto *q = std::get_if<SquarePrimitive>(&p)) return q->init;
   return none;
 }
 
 void checkRunnable(const Task &task) {
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    if (std::holds_alternative<SquarePrimitive>(p) || std::holds_alternative<PointPrimitive>(p))
+    if (std::holds_alternative<PointPrimitive>(p))
       throw ConfigError(task.source, sceneKey(k) + ".type",
-                        primitiveTypeName(p) + " cannot be initialised in run (use cylinder, sphere, line or ellipse)");
+                        "point cannot be tracked in run (use cylinder, sphere, square, line or ellipse)");
   }
 }
 
@@ -70,6 +71,8 @@ TrackerSeed seedFromPoints(const Task &task, size_t k, const ImageInit &init, un
     seed.lines.push_back({pixel(init.points[2]), pixel(init.points[3])});
   } else if (std::holds_alternative<LinePrimitive>(p)) {
     seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
+  } else if (std::holds_alternative<SquarePrimitive>(p)) {
+    seed = seedFromCorners({pixel(init.points[0]), pixel(init.points[1]), pixel(init.points[2]), pixel(init.points[3])});
   } else {
     for (const auto &q : init.points) seed.ellipse_points.push_back(pixel(q));
   }

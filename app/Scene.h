@@ -44,6 +44,7 @@ struct SquarePrimitive {
   Vec3 center{0, 0, 0};
   Vec3 normal{0, 0, 1};
   double side = 0.1;
+  std::optional<ImageInit> init;  ///< run: its four corners in the first frame, in either order around it
 };
 
 /// Infinite 3D line (not drawn by the renderer: it has no surface), or a

@@ -57,13 +57,13 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
 }
 
 void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds) {
-  for (size_t k = 0; k < trackers_.size(); ++k) trackers_[k]->init(I, seeds.at(k));
-  restarted();
+  for (size_t k = 0; k < trackers_.size(); ++k) reinitTracker(k, I, seeds.at(k));
   updateFeatures();
 }
 
 void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed) {
   trackers_.at(primitive)->init(I, seed);
+  if (!seed.ordered) features_.blocks.at(primitive)->matchOnNextUpdate();
   restarted();
 }
 

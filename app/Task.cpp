@@ -159,11 +159,14 @@ Primitive readPrimitive(const Reader &r) {
     return s;
   }
   if (type == "square") {
-    r.onlyKeys({"type", "center", "normal", "side"});
+    r.onlyKeys({"type", "center", "normal", "side", "init"});
     SquarePrimitive s;
     s.center = r.point("center");
     s.normal = r.unitVector("normal");
     s.side = r.positive("side");
+    s.init = readInit(r, 4, "a square (its four corners)");
+    if (s.init && !s.init->automatic() && s.init->points.size() != 4)
+      r.fail("init", "a square takes its four corners, in order around it");
     return s;
   }
   if (type == "line") {

@@ -345,9 +345,23 @@ std::unique_ptr<PrimitiveTracker> makeTracker(const Primitive &primitive, const 
   throw std::invalid_argument(primitiveTypeName(primitive) + " primitives have no tracker");
 }
 
+TrackerSeed seedFromCorners(const std::array<vpImagePoint, 4> &corners) {
+  TrackerSeed seed;
+  for (int k = 0; k < 4; ++k) {
+    const vpImagePoint &a = corners[k], &b = corners[(k + 1) % 4];
+    const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
+    vpImagePoint a2, b2;
+    a2.set_uv(a.get_u() + kSegmentShrink * du, a.get_v() + kSegmentShrink * dv);
+    b2.set_uv(b.get_u() - kSegmentShrink * du, b.get_v() - kSegmentShrink * dv);
+    seed.lines.push_back({a2, b2});
+  }
+  return seed;
+}
+
 TrackerSeed seedFromGeometry(const Primitive &primitive, const vpHomogeneousMatrix &cMo, const vpCameraParameters &cam,
                              unsigned width, unsigned height) {
   TrackerSeed seed;
+  seed.ordered = true;
   if (const auto *c = std::get_if<CylinderPrimitive>(&primitive)) {
     vpColVector ends[2][2];
     cylinderGenerators(*c, cMo, ends);

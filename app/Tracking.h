@@ -32,7 +32,14 @@ struct TrackerSeed {
   vpImagePoint ellipse_center;
   double n20 = 0, n11 = 0, n02 = 0;   ///< pixels²
   std::vector<vpImagePoint> ellipse_points;  ///< alternative to the moments
+  /// Whether the lines come in the primitive's own order (from its geometry);
+  /// otherwise the features are matched to the desired lines once at the start.
+  bool ordered = false;
 };
+
+/// Seed lines along the four edges of a quadrilateral given by its corners
+/// (pixels, in order around it), each shrunk away from the corners.
+TrackerSeed seedFromCorners(const std::array<vpImagePoint, 4> &corners);
 
 class PrimitiveTracker {
  public:

@@ -65,7 +65,7 @@ TEST(FeatureBlocks, CylinderLimbsAreAlignedWithTheDesiredOnes) {
 
 TEST(FeatureBlocks, StackPrefixesNamesWhenSeveralPrimitives) {
   const std::vector<Primitive> scene = {SpherePrimitive{{0, 0, 0}, 0.02, std::nullopt},
-                                        SquarePrimitive{{0, 0, 0.1}, {0, 0, 1}, 0.2}};
+                                        SquarePrimitive{{0, 0, 0.1}, {0, 0, 1}, 0.2, std::nullopt}};
   const FeatureStack stack = makeFeatureStack(scene);
   const auto names = stack.names();
   ASSERT_EQ(names.size(), 11u);

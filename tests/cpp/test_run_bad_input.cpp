@@ -3,7 +3,7 @@
 // a pattern matching no file, a missing frame in the middle (fails unless
 // --skip-missing), an unreadable or truncated image, an image of another size
 // than the camera's, a camera XML without the named camera, init points
-// outside the image, fewer than five ellipse points, a square in the scene.
+// outside the image, fewer than five ellipse points, a point in the scene, a square without its four corners.
 
 #include "test_run_support.h"
 
@@ -142,11 +142,19 @@ TEST(RunBadInput, FewerThanFiveEllipsePoints) {
   expectBadInput(p, "at least 5");
 }
 
-TEST(RunBadInput, SquareCannotBeInitialised) {
-  Fixture f(std::string("name: sq\n") + kCamera +
-            "scene:\n  - {type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.1}\n"
+TEST(RunBadInput, PointCannotBeTracked) {
+  Fixture f(std::string("name: pt\n") + kCamera +
+            "scene:\n  - {type: point, position: [0, 0, 0]}\n"
             "pose: {desired: [0, 0, 1, 0, 0, 0]}\n");
   expectBadInput(f.run(), "scene[0].type");
+}
+
+TEST(RunBadInput, SquareTakesItsFourCorners) {
+  Fixture f(std::string("name: sq\n") + kCamera +
+            "scene:\n  - {type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.1,"
+            " init: [[100, 100], [200, 100], [200, 200]]}\n"
+            "pose: {desired: [0, 0, 1, 0, 0, 0]}\n");
+  expectBadInput(f.run(), "scene[0].init");
 }
 
 TEST(RunBadInput, MissingOrUnreadableVideoFile) {

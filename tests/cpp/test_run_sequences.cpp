@@ -290,5 +290,67 @@ TEST(RunOutputs, SavedFramesVideoAndFrameRange) {
   for (const char *stage : {"read", "track", "control"}) EXPECT_GT(summary["timing_us"][stage]["count"], 0) << stage;
 }
 
+
+// --- a square: four edge lines, matched to the desired ones ----------------------
+
+namespace {
+
+std::string squareTask(const std::string &init) {
+  return std::string("name: run-square\n") + kCamera +
+         "scene:\n  - {type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.2" +
+         (init.empty() ? "" : ", init: " + init) +
+         "}\n"
+         "pose: {desired: [0, 0, 0.8, 0, 0, 20]}\n"
+         "control: {lambda: 1.0, dt: 0.04, iterations: 100}\n"
+         "tracker: {range: 10, threshold: 15000, sample_step: 5, mask_size: 5}\n";
+}
+
+std::vector<vpHomogeneousMatrix> squareTrajectory(int frames) {
+  std::vector<vpHomogeneousMatrix> poses;
+  for (int k = 0; k < frames; ++k) poses.push_back(pose(0.03 - 0.0005 * k, -0.02, 0.9 - 0.002 * k, 6, -4, 30 - 0.2 * k));
+  return poses;
+}
+
+void expectSquareAccuracy(const Outcome &o, size_t frames) {
+  EXPECT_EQ(o.status, kExitOk);
+  ASSERT_EQ(o.log.rows.size(), frames);
+  for (const auto &row : o.log.rows) EXPECT_EQ(row[2], 1) << "frame " << row[0] << " not tracked";
+  for (int k = 1; k <= 4; ++k) {
+    EXPECT_LT(o.errors.worst.at("rho" + std::to_string(k)), kRhoPx) << "rho" << k << " (px)";
+    EXPECT_LT(o.errors.worst.at("theta" + std::to_string(k)), kThetaDeg) << "theta" << k << " (deg)";
+  }
+}
+
+}  // namespace
+
+TEST(RunSequences, SquareFromItsCornersGivenInAnotherOrder) {
+  // The corners start elsewhere and go the other way round than the
+  // geometry's edges: the four tracked lines are matched to s_d once.
+  TempDir dir;
+  const auto poses = squareTrajectory(30);
+  const Task task = parseTask(squareTask(""), "inline", ".");
+  const auto corners = squareCorners(std::get<SquarePrimitive>(task.scene[0]));
+  std::string init = "[";
+  for (int k : {2, 1, 0, 3}) {
+    vpColVector o(4, 1.0);
+    for (int i = 0; i < 3; ++i) o[i] = corners[k][i];
+    const vpColVector c = poses[0] * o;
+    init += (init.size() > 1 ? ", [" : "[") + std::to_string(320 + 800 * c[0] / c[2]) + ", " +
+            std::to_string(240 + 800 * c[1] / c[2]) + "]";
+  }
+  const Outcome o = runAndCompare(dir, squareTask(init + "]"), poses, RenderSettings{2.0, 0.0, 1});
+  expectSquareAccuracy(o, poses.size());
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "points");
+}
+
+TEST(RunSequences, SquareDetectedAutomatically) {
+  TempDir dir;
+  const auto poses = squareTrajectory(30);
+  const Outcome o = runAndCompare(dir, squareTask("auto"), poses, RenderSettings{2.0, 0.0, 1});
+  expectSquareAccuracy(o, poses.size());
+  EXPECT_EQ(o.summary["detected"][0]["mode"], "auto");
+  EXPECT_EQ(o.summary["detected"][0]["corners"].size(), 4u);
+}
+
 }  // namespace
 }  // namespace primservo

@@ -62,6 +62,8 @@ render: {{noise_sigma: 5.0, blur_sigma: 0.8, light_gradient: 30, seed: 3}}
      "[0, 0, 1, 0, 0, 0]", "[0.06, 0.02, 1.2, 3, 6, 5]"),
     ("sphere-seq", "{type: sphere, center: [0, 0, 0], radius: 0.03}",
      "[0, 0, 0.5, 0, 0, 0]", "[0.03, -0.02, 0.6, 3, -4, 5]"),
+    ("square-seq", "{type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.2}",
+     "[0, 0, 0.8, 0, 0, 20]", "[0.03, -0.02, 0.9, 4, -3, 28]"),
 ])
 def test_run_recovers_the_ground_truth_of_generated_sequences(primservo_exe, tmp_path, name, primitive, desired, initial):
     """Two implementations that share nothing: the harness renders a sequence with its own
