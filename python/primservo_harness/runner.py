@@ -11,8 +11,12 @@ class HarnessError(RuntimeError):
     """A known failure of the harness (no executable, bad arguments): one line, non-zero exit."""
 
 
+# The checkout's own build, when the harness is installed from it (editable).
+REPO_BUILD = Path(__file__).resolve().parents[2] / "build" / "primservo"
+
+
 def find_primservo(explicit=None):
-    """--primservo PATH, else $PRIMSERVO, else `primservo` on PATH."""
+    """--primservo PATH, else $PRIMSERVO, else `primservo` on PATH, else the checkout's build/primservo."""
     for cand, origin in ((explicit, "--primservo"), (os.environ.get("PRIMSERVO"), "$PRIMSERVO")):
         if cand:
             p = Path(cand)
@@ -20,9 +24,12 @@ def find_primservo(explicit=None):
                 raise HarnessError(f"{origin}={cand}: not an executable file")
             return p
     found = shutil.which("primservo")
-    if not found:
-        raise HarnessError("primservo executable not found: give --primservo PATH, set PRIMSERVO or put it on PATH")
-    return Path(found)
+    if found:
+        return Path(found)
+    if REPO_BUILD.is_file() and os.access(REPO_BUILD, os.X_OK):
+        return REPO_BUILD
+    raise HarnessError("primservo executable not found: give --primservo PATH, set PRIMSERVO, put it on PATH "
+                       f"or build {REPO_BUILD} (make demo)")
 
 
 def run_primservo(exe, mode, task, out_dir, images=None, timeout=None, extra=()):

@@ -133,3 +133,25 @@ def test_tracking_is_checked_by_default_when_there_is_ground_truth(tmp_path):
     res = by_name(C.evaluate(L.read_run(run), task, "tracking"))
     assert not res["tracking: μ"].passed
     assert res["tracking: centre"].passed
+
+
+def test_find_primservo_order(tmp_path, monkeypatch):
+    """--primservo, then $PRIMSERVO, then PATH, then the checkout's build/primservo; a bad
+    explicit path is an error naming it."""
+    from primservo_harness import runner as R
+    exe = tmp_path / "primservo"
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    monkeypatch.setenv("PATH", "/nonexistent")
+    monkeypatch.delenv("PRIMSERVO", raising=False)
+    assert R.find_primservo(str(exe)) == exe
+    with pytest.raises(R.HarnessError, match="--primservo"):
+        R.find_primservo(str(tmp_path / "missing"))
+    monkeypatch.setenv("PRIMSERVO", str(exe))
+    assert R.find_primservo() == exe
+    monkeypatch.delenv("PRIMSERVO")
+    monkeypatch.setattr(R, "REPO_BUILD", tmp_path / "nothing")
+    with pytest.raises(R.HarnessError, match="not found"):
+        R.find_primservo()
+    monkeypatch.setattr(R, "REPO_BUILD", exe)
+    assert R.find_primservo() == exe
