@@ -36,16 +36,12 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
   }
   linkage_ = analyseLinkage(function_.desiredInteractionMatrix());
   schedule_ = TrajectorySchedule(task.secondary);
-  const vpMatrix projector = function_.freeMotionProjector();
-  for (size_t k = 0; k < task.secondary.size(); ++k) {
-    try {
-      trajectoryWeight(projector, task.secondary[k].axis);
-    } catch (const std::invalid_argument &error) {
-      throw ConfigError(task.source, "secondary[" + std::to_string(k) + "].axis",
-                        std::string(error.what()) + " (virtual linkage: " + linkage_.name + ")");
-    }
+  try {
+    schedule_.setWeights(function_.freeMotionProjector());
+  } catch (const ConstrainedAxis &error) {
+    throw ConfigError(task.source, "secondary[" + std::to_string(error.segment) + "].axis",
+                      std::string(error.what()) + " (virtual linkage: " + linkage_.name + ")");
   }
-  schedule_.setWeights(projector);
   if (task.control.target_motion) estimator_.emplace(*task.control.target_motion);
   for (const auto &primitive : task.scene) {
     try {

@@ -230,3 +230,23 @@ TEST(TrajectoryTracking, CylinderTurnsAroundItsAxisAsInEquation21) {
   EXPECT_NEAR(v[4], V * lambda_rho / alpha_d, 1e-12);
   for (int i : {1, 2, 3, 5}) EXPECT_NEAR(v[i], 0.0, 1e-12);
 }
+
+TEST(TrajectoryTracking, TheConstrainedSegmentIsNamed) {
+  // The cylinder leaves vx (turning around it) and vy free, not vz.
+  vpCylinder cylinder(0, 1, 0, 0, 0, 1.0, 0.04);
+  cylinder.track(vpHomogeneousMatrix());
+  vpFeatureLine s1, s2, sd1, sd2;
+  buildCylinderLimbs(cylinder, s1, s2);
+  buildCylinderLimbs(cylinder, sd1, sd2);
+  TaskFunction task;
+  task.addFeature(s1, sd1);
+  task.addFeature(s2, sd2);
+  TrajectorySchedule schedule({{cameraAxisIndex("vx"), 0.05, 0, 10}, {cameraAxisIndex("vz"), 0.05, 10, 20}});
+  try {
+    schedule.setWeights(task.freeMotionProjector());
+    FAIL() << "vz is constrained by the cylinder";
+  } catch (const ConstrainedAxis &error) {
+    EXPECT_EQ(error.segment, 1u);
+    EXPECT_NE(std::string(error.what()).find("vz"), std::string::npos);
+  }
+}

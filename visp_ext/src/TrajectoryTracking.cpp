@@ -41,8 +41,13 @@ TrajectorySchedule::TrajectorySchedule(std::vector<TrajectorySegment> segments)
       displacement_(segments_.size(), 0.0) {}
 
 void TrajectorySchedule::setWeights(const vpMatrix &free_motion_projector) {
-  for (size_t k = 0; k < segments_.size(); ++k)
-    weights_[k] = trajectoryWeight(free_motion_projector, segments_[k].axis);
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    try {
+      weights_[k] = trajectoryWeight(free_motion_projector, segments_[k].axis);
+    } catch (const std::invalid_argument &error) {
+      throw ConstrainedAxis(k, error.what());
+    }
+  }
 }
 
 bool TrajectorySchedule::active(int iteration) const {

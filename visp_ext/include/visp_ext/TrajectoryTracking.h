@@ -13,6 +13,7 @@
   when β = 1 / [(I − W⁺W)]_aa (the paper's β_x = β/α_d² for the cylinder).
 */
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,13 @@ struct TrajectorySegment {
 /// vision task constrains that axis completely ([I − W⁺W]_aa ≈ 0).
 double trajectoryWeight(const vpMatrix &free_motion_projector, int axis);
 
+/// A segment asks for motion along an axis the vision task constrains completely.
+class ConstrainedAxis : public std::invalid_argument {
+ public:
+  ConstrainedAxis(size_t segment, const std::string &what) : std::invalid_argument(what), segment(segment) {}
+  size_t segment;  ///< index of the offending segment
+};
+
 /// A schedule of trajectory-tracking segments, as in the paper's §4.1
 /// (+5 cm/s on [200, 380), −5 cm/s on [420, 630) along x).
 class TrajectorySchedule {
@@ -49,6 +57,7 @@ class TrajectorySchedule {
   explicit TrajectorySchedule(std::vector<TrajectorySegment> segments);
 
   /// Sets every segment's β from the task's free-motion projector (at s_d).
+  /// Throws ConstrainedAxis naming the first segment whose axis has no free motion.
   void setWeights(const vpMatrix &free_motion_projector);
 
   bool empty() const { return segments_.empty(); }
