@@ -2,6 +2,7 @@
 // cost (eq. 19–21) at e = 0, and a user-chosen W (eq. 10).
 #include <gtest/gtest.h>
 
+#include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
@@ -248,5 +249,34 @@ TEST(TrajectoryTracking, TheConstrainedSegmentIsNamed) {
   } catch (const ConstrainedAxis &error) {
     EXPECT_EQ(error.segment, 1u);
     EXPECT_NE(std::string(error.what()).find("vz"), std::string::npos);
+  }
+}
+
+TEST(TaskFunction, StaysEqualToVpServoOverIterations) {
+  // L at s_d is kept between iterations: the law must still follow the
+  // features as they change, in every mode.
+  const std::pair<vpServo::vpServoIteractionMatrixType, InteractionMode> modes[] = {
+      {vpServo::DESIRED, InteractionMode::Desired}, {vpServo::CURRENT, InteractionMode::Current}};
+  for (const auto &[visp_mode, our_mode] : modes) {
+    FourPoints f(cMo, cdMo);
+    vpServo servo;
+    servo.setServo(vpServo::EYEINHAND_CAMERA);
+    servo.setInteractionMatrixType(visp_mode, vpServo::PSEUDO_INVERSE);
+    servo.setLambda(0.5);
+    f.addTo(servo);
+    TaskFunction task;
+    task.setInteractionMode(our_mode);
+    task.setLambda(0.5);
+    f.addTo(task);
+    vpHomogeneousMatrix pose = cMo;
+    for (int k = 0; k < 5; ++k) {
+      const vpColVector expected = servo.computeControlLaw();
+      const vpColVector got = task.computeControlLaw();
+      for (unsigned int i = 0; i < 6; ++i) EXPECT_NEAR(got[i], expected[i], 1e-10) << "iteration " << k;
+      // Move the camera by the commanded velocity and update the current features.
+      pose = vpExponentialMap::direct(got, 0.1).inverse() * pose;
+      FourPoints moved(pose, cdMo);
+      for (int p = 0; p < 4; ++p) f.s[p] = moved.s[p];
+    }
   }
 }

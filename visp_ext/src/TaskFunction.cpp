@@ -33,13 +33,20 @@ TaskFunction::TaskFunction() {
 
 void TaskFunction::addFeature(vpBasicFeature &s, vpBasicFeature &s_d, unsigned int select) {
   servo_.addFeature(s, s_d, select);
+  matrices_valid_ = false;
 }
 
 void TaskFunction::setLambda(double lambda) { lambda_ = lambda; }
 
-void TaskFunction::setInteractionMode(InteractionMode mode) { mode_ = mode; }
+void TaskFunction::setInteractionMode(InteractionMode mode) {
+  mode_ = mode;
+  matrices_valid_ = false;
+}
 
-void TaskFunction::setW(const vpMatrix &W) { user_W_ = W; }
+void TaskFunction::setW(const vpMatrix &W) {
+  user_W_ = W;
+  matrices_valid_ = false;
+}
 
 unsigned int TaskFunction::dimension() { return servo_.getDimension(); }
 
@@ -85,10 +92,20 @@ void TaskFunction::validateW() {
   }
 }
 
-void TaskFunction::computeW() {
-  W_ = user_W_ ? *user_W_ : L_;
-  rank_ = W_.pseudoInverse(Wpinv_, kSingularThreshold);
+void TaskFunction::computeMatrices() {
+  L_ = interactionMatrix();
+  const unsigned int rank_L = L_.pseudoInverse(Lpinv_, kSingularThreshold);
+  if (user_W_) {
+    W_ = *user_W_;
+    rank_ = W_.pseudoInverse(Wpinv_, kSingularThreshold);
+  } else {  // W = L: its pseudo-inverse is already there
+    W_ = L_;
+    Wpinv_ = Lpinv_;
+    rank_ = rank_L;
+  }
   projector_ = identity6() - Wpinv_ * W_;
+  // L at s_d (the paper's choice) does not change from one iteration to the next.
+  matrices_valid_ = mode_ == InteractionMode::Desired;
 }
 
 vpMatrix TaskFunction::freeMotionProjector() {
@@ -97,10 +114,8 @@ vpMatrix TaskFunction::freeMotionProjector() {
 }
 
 const vpColVector &TaskFunction::computeE1() {
-  L_ = interactionMatrix();
+  if (!matrices_valid_) computeMatrices();
   error_ = servo_.computeError();
-  Lpinv_ = L_.pseudoInverse(kSingularThreshold);
-  computeW();
   e1_ = W_ * (Lpinv_ * error_);  // eq. (9)
   return e1_;
 }

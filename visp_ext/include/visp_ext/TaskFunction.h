@@ -89,7 +89,8 @@ class TaskFunction {
   static constexpr double kSingularThreshold = 1e-8;
 
  private:
-  void computeW();
+  /// L (of the mode), L⁺, W, W⁺, I − W⁺W; kept while they cannot change (mode Desired).
+  void computeMatrices();
 
   vpServo servo_;
   double lambda_ = 0.5;
@@ -99,6 +100,7 @@ class TaskFunction {
   vpColVector error_, e1_, e_;
   vpMatrix L_, Lpinv_, W_, Wpinv_, projector_;
   unsigned int rank_ = 0;
+  bool matrices_valid_ = false;
 };
 
 }  // namespace primservo
