@@ -2,21 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
 
+#include "RenderFilters.h"
+
 namespace primservo {
 namespace {
 
-constexpr int kSupersampling = 8;  // kSupersampling^2 subsamples per silhouette pixel
+constexpr int kSupersampling = 8;  // kSupersampling^2 subsamples per supersampled pixel
 constexpr double kNearDepth = 1e-6;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Surface parts, so that a change of part (cylinder side against end disc) is
-// treated like a silhouette and supersampled.
 constexpr int kPartsPerPrimitive = 4;
-enum CylinderPart { kOuterSide = 0, kInnerSide = 1, kTopDisc = 2, kBottomDisc = 3 };
+/// Below this contour radius (pixels) a sphere's edge is not straight across a pixel.
+constexpr double kMinContourRadiusPx = 4.0;
 
 double dot(const Vec3 &a, const Vec3 &b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -28,6 +28,10 @@ Vec3 normalized(const Vec3 &a) {
 
 Vec3 add(const Vec3 &a, const Vec3 &b, double s = 1.0) {
   return {a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]};
+}
+
+Vec3 cross(const Vec3 &a, const Vec3 &b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
 /// Rigid transform of a point: cMo * oP.
@@ -45,44 +49,14 @@ Vec3 rotateVector(const vpHomogeneousMatrix &cMo, const Vec3 &oV) {
   return cV;
 }
 
-/// d . v for the ray direction d = (x, y, 1).
-inline double rayDot(double x, double y, const Vec3 &v) { return x * v[0] + y * v[1] + v[2]; }
-
-/// Headlight shading from the cosine between the normal and the light.
-inline double shade(double n_dot_l) {
-  return Renderer::kAmbient + Renderer::kDiffuse * n_dot_l * n_dot_l;
+/// The image line l . (x, y, 1) >= 0 in pixel coordinates.
+HalfPlane toPixels(const Vec3 &l, const vpCameraParameters &cam) {
+  const double a = l[0] / cam.get_px(), b = l[1] / cam.get_py();
+  return {a, b, l[2] - a * cam.get_u0() - b * cam.get_v0()};
 }
 
-/// Smooth value noise in [-1, 1]: random lattice values, cubic-smoothstep interpolation.
-std::vector<float> valueNoise(unsigned width, unsigned height, unsigned cell, std::mt19937 &engine) {
-  const unsigned nx = width / cell + 2, ny = height / cell + 2;
-  std::uniform_real_distribution<float> uniform(-1.f, 1.f);
-  std::vector<float> lattice(nx * ny);
-  for (float &value : lattice) value = uniform(engine);
-  auto smooth = [](float t) { return t * t * (3.f - 2.f * t); };
-  std::vector<float> noise(width * height);
-  for (unsigned i = 0; i < height; ++i) {
-    const unsigned gi = i / cell;
-    const float ti = smooth(float(i % cell) / cell);
-    for (unsigned j = 0; j < width; ++j) {
-      const unsigned gj = j / cell;
-      const float tj = smooth(float(j % cell) / cell);
-      const float top = lattice[gi * nx + gj] * (1 - tj) + lattice[gi * nx + gj + 1] * tj;
-      const float bottom = lattice[(gi + 1) * nx + gj] * (1 - tj) + lattice[(gi + 1) * nx + gj + 1] * tj;
-      noise[i * width + j] = top * (1 - ti) + bottom * ti;
-    }
-  }
-  return noise;
-}
-
-std::vector<float> gaussianKernel(double sigma) {
-  const int radius = std::max(1, int(std::ceil(3 * sigma)));
-  std::vector<float> kernel(2 * radius + 1);
-  double sum = 0;
-  for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] = float(std::exp(-0.5 * k * k / (sigma * sigma)));
-  for (float &w : kernel) w = float(w / sum);
-  return kernel;
-}
+/// 8-bit grey level of v + ½ (the ½ already added): clamped, then truncated.
+inline std::uint8_t toByte(float v) { return std::uint8_t(std::min(std::max(v, 0.f), 255.5f)); }
 
 }  // namespace
 
@@ -93,13 +67,21 @@ Renderer::Renderer(std::vector<Primitive> scene, const vpCameraParameters &cam, 
       width_(width),
       height_(height),
       settings_(settings),
-      noise_engine_(settings.seed) {
+      plain_(!settings.textured_background && settings.light_gradient == 0.0 && settings.blur_sigma <= 0.0),
+      noise_(settings.seed) {
   if (width == 0 || height == 0) throw std::invalid_argument("Renderer: image size must be positive");
   const std::size_t n = std::size_t(width) * height;
   frame_.resize(n);
-  scratch_.resize(n);
   ids_.resize(n);
+  levels_.resize(width);
+  row_span_.resize(height);
   buildBackground();
+  const auto &quantiles = GaussianNoise::quantiles();
+  const float sigma = float(settings.noise_sigma);
+  for (int k = 0; k < GaussianNoise::kLevels; ++k) {
+    noise_grey_[k] = sigma * quantiles[k] + 0.5f;
+    noisy_background_[k] = toByte(float(settings.background) + noise_grey_[k]);
+  }
   // Sheared regular grid: every subsample has its own column and its own row
   // (N^2 distinct x and y), so the coverage of near-vertical and
   // near-horizontal edges is resolved to 1/N^2 of a pixel, not 1/N.
@@ -121,16 +103,47 @@ void Renderer::buildBackground() {
     background_[k] += kAmplitude * (0.7f * coarse[k] + 0.3f * fine[k]);
 }
 
+float Renderer::backgroundAt(std::size_t k) const { return plain_ ? float(settings_.background) : background_[k]; }
+
 void Renderer::render(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I) {
   prepareFrame(cMo);
-  std::copy(background_.begin(), background_.end(), frame_.begin());
-  std::fill(ids_.begin(), ids_.end(), -1);
-  castPixelCentres();
-  supersampleSilhouettes();
-  applyLightGradient();
-  applyBlur();
-  applyNoise();
+  computeSpans();
+  if (!plain_) std::copy(background_.begin(), background_.end(), frame_.begin());
+  castPixelCentres(!plain_);
+  resolveSilhouettes();
+  if (settings_.light_gradient != 0.0) {
+    const double step = width_ > 1 ? settings_.light_gradient / (width_ - 1) : 0.0;
+    for (unsigned i = 0; i < height_; ++i) {
+      float *row = &frame_[std::size_t(i) * width_];
+      for (unsigned j = 0; j < width_; ++j) row[j] += float(step * j);
+    }
+  }
+  if (settings_.blur_sigma > 0.0) gaussianBlur(frame_, scratch_, int(width_), int(height_), settings_.blur_sigma);
   writeImage(I);
+}
+
+/// Noise and the conversion to 8 bits in one pass, one row at a time; every
+/// pixel draws one noise level in raster order whatever the path.
+void Renderer::writeImage(vpImage<unsigned char> &I) {
+  if (I.getWidth() != width_ || I.getHeight() != height_) I.resize(height_, width_);
+  const bool noisy = settings_.noise_sigma > 0.0;
+  const std::uint8_t background = toByte(float(settings_.background) + 0.5f);
+  const int W = int(width_);
+  for (unsigned i = 0; i < height_; ++i) {
+    std::uint8_t *out = I.bitmap + std::size_t(i) * W;
+    const float *in = &frame_[std::size_t(i) * W];
+    if (noisy) noise_.drawLevels(levels_.data(), W);
+    const std::uint16_t *level = levels_.data();
+    const Span span = plain_ ? row_span_[i] : Span{0, W - 1};
+    const int lo = std::clamp(span.lo, 0, W), hi = std::min(W - 1, span.hi);
+    int j = 0;
+    for (; j < lo; ++j) out[j] = noisy ? noisy_background_[level[j]] : background;
+    if (noisy)
+      for (; j <= hi; ++j) out[j] = toByte(in[j] + noise_grey_[level[j]]);
+    else
+      for (; j <= hi; ++j) out[j] = toByte(in[j] + 0.5f);
+    for (j = std::max(j, lo); j < W; ++j) out[j] = noisy ? noisy_background_[level[j]] : background;
+  }
 }
 
 Renderer::PixelBox Renderer::projectedBox(const std::vector<Vec3> &corners) const {
@@ -178,6 +191,17 @@ void Renderer::prepareFrame(const vpHomogeneousMatrix &cMo) {
             cyl.half_length = primitive.length / 2;
             cyl.closed = primitive.closed;
             cyl.id = id;
+            // Limbs: with u = p_perp/|p_perp| and w = a x u, the side's
+            // discriminant B^2 - A C is r^2 (u.d)^2 - C (w.d)^2 =
+            // (l1.d)(l2.d), l1,2 = r u -+ sqrt(C) w: the rays that hit the
+            // side in front of the camera are those with l1.d >= 0 and l2.d >= 0.
+            if (cyl.C > 1e-12) {
+              const Vec3 u = normalized(cyl.p_perp), w = cross(a, u);
+              const double sc = std::sqrt(cyl.C);
+              cyl.limbs[0] = toPixels(add(Vec3{cyl.radius * u[0], cyl.radius * u[1], cyl.radius * u[2]}, w, -sc), cam_);
+              cyl.limbs[1] = toPixels(add(Vec3{cyl.radius * u[0], cyl.radius * u[1], cyl.radius * u[2]}, w, sc), cam_);
+              cyl.has_limbs = true;
+            }
             // Bounding box of the finite cylinder: end centres +- r sqrt(1 - a_k^2) along each axis.
             const Vec3 ext{primitive.radius * std::sqrt(std::max(0.0, 1 - a[0] * a[0])),
                            primitive.radius * std::sqrt(std::max(0.0, 1 - a[1] * a[1])),
@@ -204,6 +228,9 @@ void Renderer::prepareFrame(const vpHomogeneousMatrix &cMo) {
             for (int k = 0; k < 8; ++k)
               corners.push_back({sph.c[0] + (k & 1 ? r : -r), sph.c[1] + (k & 2 ? r : -r), sph.c[2] + (k & 4 ? r : -r)});
             sph.box = projectedBox(corners);
+            // Contour radius (pixels) of the cone of tangent rays, seen along its axis.
+            sph.has_contour = sph.c[2] > r + kNearDepth && sph.C > 0 &&
+                              cam_.get_px() * r / std::sqrt(sph.C) > kMinContourRadiusPx;
             spheres_.push_back(sph);
           } else if constexpr (std::is_same_v<T, SquarePrimitive>) {
             SquareInView sq;
@@ -220,241 +247,29 @@ void Renderer::prepareFrame(const vpHomogeneousMatrix &cMo) {
             corners.clear();
             for (const Vec3 &oP : squareCorners(primitive)) corners.push_back(transformPoint(cMo, oP));
             sq.box = projectedBox(corners);
+            sq.has_outline = std::all_of(corners.begin(), corners.end(), [](const Vec3 &q) { return q[2] > kNearDepth; });
+            if (sq.has_outline) {
+              std::array<std::array<double, 2>, 4> uv;
+              for (int k = 0; k < 4; ++k)
+                uv[k] = {cam_.get_u0() + cam_.get_px() * corners[k][0] / corners[k][2],
+                         cam_.get_v0() + cam_.get_py() * corners[k][1] / corners[k][2]};
+              double area2 = 0;
+              for (int k = 0; k < 4; ++k) area2 += uv[k][0] * uv[(k + 1) % 4][1] - uv[(k + 1) % 4][0] * uv[k][1];
+              const double orientation = area2 >= 0 ? 1.0 : -1.0;
+              for (int k = 0; k < 4; ++k) {
+                const auto &p0 = uv[k], &p1 = uv[(k + 1) % 4];
+                // inside: cross(p1 - p0, x - p0) has the polygon's orientation
+                const double a = -(p1[1] - p0[1]) * orientation, b = (p1[0] - p0[0]) * orientation;
+                sq.edges[k] = {a, b, -(a * p0[0] + b * p0[1])};
+              }
+              sq.has_outline = std::fabs(area2) > 1e-9;
+            }
             squares_.push_back(sq);
           }
           // Lines, points and ellipses are not solids: nothing to draw.
         },
         scene_[index]);
   }
-  union_box_ = PixelBox{};
-  union_box_.jmin = int(width_), union_box_.imin = int(height_);
-  auto grow = [this](const PixelBox &b) {
-    if (b.jmin > b.jmax || b.imin > b.imax) return;
-    union_box_.jmin = std::min(union_box_.jmin, b.jmin), union_box_.jmax = std::max(union_box_.jmax, b.jmax);
-    union_box_.imin = std::min(union_box_.imin, b.imin), union_box_.imax = std::max(union_box_.imax, b.imax);
-  };
-  for (const auto &c : cylinders_) grow(c.box);
-  for (const auto &s : spheres_) grow(s.box);
-  for (const auto &s : squares_) grow(s.box);
-}
-
-/// Nearest surface along the ray through normalised point (x, y); (i, j) is the
-/// pixel the point belongs to, for the bounding-box culling. The ray parameter
-/// of d = (x, y, 1) is the depth Z.
-Renderer::Sample Renderer::castRay(double x, double y, int i, int j) const {
-  Sample best;
-  best.depth = kInf;
-  const double dd = x * x + y * y + 1;  // |d|^2
-  auto offer = [&best](double depth, double grey, int id) {
-    if (depth > kNearDepth && depth < best.depth) best = Sample{grey, depth, id};
-  };
-
-  for (const SphereInView &s : spheres_) {
-    if (!s.box.contains(i, j)) continue;
-    // |t d - c|^2 = r^2  =>  t^2 |d|^2 - 2 t (d.c) + |c|^2 - r^2 = 0
-    const double b = rayDot(x, y, s.c);
-    const double disc = b * b - dd * s.C;
-    if (disc < 0) continue;
-    const double root = std::sqrt(disc);
-    const double t_near = (b - root) / dd;
-    const double t = t_near > kNearDepth ? t_near : (b + root) / dd;
-    if (t <= kNearDepth || t >= best.depth) continue;
-    // n.l = sqrt(disc) / (r |d|) at both intersections.
-    offer(t, shade(std::min(1.0, root / (s.radius * std::sqrt(dd)))), s.id);
-  }
-
-  for (const CylinderInView &c : cylinders_) {
-    if (!c.box.contains(i, j)) continue;
-    // Side: |t d_perp - p_perp|^2 = r^2 with d_perp = d - (d.a) a:
-    // A t^2 - 2 B t + C = 0, A = |d|^2 - (d.a)^2, B = d.p_perp.
-    const double da = rayDot(x, y, c.a);
-    const double A = dd - da * da;
-    const double B = rayDot(x, y, c.p_perp);
-    const double disc = B * B - A * c.C;
-    // A ray that misses the infinite cylinder misses its end discs too.
-    if (disc < 0) continue;
-    const double inv_norm_d = 1 / std::sqrt(dd);
-    if (A > 1e-12) {
-      const double root = std::sqrt(disc);
-      const double grey = shade(std::min(1.0, root * inv_norm_d / c.radius));
-      const double inv_A = 1 / A;
-      const double t_out = (B - root) * inv_A, t_in = (B + root) * inv_A;
-      if (std::fabs(t_out * da - c.pa) <= c.half_length) offer(t_out, grey, c.id + kOuterSide);
-      if (std::fabs(t_in * da - c.pa) <= c.half_length) offer(t_in, grey, c.id + kInnerSide);
-    }
-    if (c.closed && std::fabs(da) > 1e-12) {
-      const double grey = shade(std::fabs(da) * inv_norm_d);
-      const double inv_da = 1 / da;
-      for (int sign : {1, -1}) {
-        const double t = (c.pa + sign * c.half_length) * inv_da;
-        if (t <= kNearDepth || t >= best.depth) continue;
-        if (A * t * t - 2 * B * t + c.C <= 0) offer(t, grey, c.id + (sign > 0 ? kTopDisc : kBottomDisc));
-      }
-    }
-  }
-
-  for (const SquareInView &s : squares_) {
-    if (!s.box.contains(i, j)) continue;
-    const double dn = rayDot(x, y, s.n);
-    if (std::fabs(dn) < 1e-12) continue;
-    const double t = s.nc / dn;
-    if (t <= kNearDepth || t >= best.depth) continue;
-    if (std::fabs(t * rayDot(x, y, s.e1) - s.c1) <= s.half_side &&
-        std::fabs(t * rayDot(x, y, s.e2) - s.c2) <= s.half_side)
-      offer(t, kSquareGrey, s.id);
-  }
-  return best;
-}
-
-void Renderer::castPixelCentres() {
-  const PixelBox &b = union_box_;
-  const double px = cam_.get_px(), py = cam_.get_py(), u0 = cam_.get_u0(), v0 = cam_.get_v0();
-  for (int i = b.imin; i <= b.imax; ++i) {
-    const double y = (i - v0) / py;
-    for (int j = b.jmin; j <= b.jmax; ++j) {
-      const Sample s = castRay((j - u0) / px, y, i, j);
-      if (s.id < 0) continue;
-      const std::size_t k = std::size_t(i) * width_ + j;
-      frame_[k] = float(s.grey);
-      ids_[k] = s.id;
-    }
-  }
-}
-
-/// A straight edge through a pixel square separates its corners: a pixel whose
-/// four corners see the surface its centre sees is not crossed by a silhouette
-/// (up to edges curved on the scale of a pixel).
-bool Renderer::cornersDisagree(int i, int j, int centre_id) const {
-  const double px = cam_.get_px(), py = cam_.get_py(), u0 = cam_.get_u0(), v0 = cam_.get_v0();
-  for (double di : {-0.5, 0.5})
-    for (double dj : {-0.5, 0.5})
-      if (castRay((j + dj - u0) / px, (i + di - v0) / py, i, j).id != centre_id) return true;
-  return false;
-}
-
-/// Pixels whose 3x3 neighbourhood of centres sees more than one surface may be
-/// crossed by a silhouette (a straight edge through a pixel square always
-/// separates its 8 neighbours' centres): their grey level is the mean over
-/// subsamples of the pixel square (box filter).
-void Renderer::supersampleSilhouettes() {
-  const PixelBox &b = union_box_;
-  if (b.jmin > b.jmax || b.imin > b.imax) return;
-  const int W = int(width_), H = int(height_);
-  const double px = cam_.get_px(), py = cam_.get_py(), u0 = cam_.get_u0(), v0 = cam_.get_v0();
-  const double inv_count = 1.0 / subpixel_offsets_.size();
-  for (int i = std::max(0, b.imin - 1); i <= std::min(H - 1, b.imax + 1); ++i) {
-    for (int j = std::max(0, b.jmin - 1); j <= std::min(W - 1, b.jmax + 1); ++j) {
-      const std::size_t k = std::size_t(i) * width_ + j;
-      const int id = ids_[k];
-      bool uniform = true;
-      for (int di = -1; di <= 1 && uniform; ++di) {
-        const int ii = i + di;
-        if (ii < 0 || ii >= H) continue;
-        for (int dj = -1; dj <= 1; ++dj) {
-          const int jj = j + dj;
-          if (jj >= 0 && jj < W && ids_[std::size_t(ii) * width_ + jj] != id) {
-            uniform = false;
-            break;
-          }
-        }
-      }
-      if (uniform || !cornersDisagree(i, j, id)) continue;
-      double sum = 0;
-      for (const auto &o : subpixel_offsets_) {
-        const Sample s = castRay((j + o[0] - u0) / px, (i + o[1] - v0) / py, i, j);
-        sum += s.id < 0 ? background_[k] : s.grey;
-      }
-      frame_[k] = float(sum * inv_count);
-    }
-  }
-}
-
-void Renderer::applyLightGradient() {
-  if (settings_.light_gradient == 0.0) return;
-  const double step = width_ > 1 ? settings_.light_gradient / (width_ - 1) : 0.0;
-  for (unsigned i = 0; i < height_; ++i) {
-    float *row = &frame_[std::size_t(i) * width_];
-    for (unsigned j = 0; j < width_; ++j) row[j] += float(step * j);
-  }
-}
-
-/// Separable Gaussian blur, borders replicated.
-void Renderer::applyBlur() {
-  if (settings_.blur_sigma <= 0.0) return;
-  const std::vector<float> kernel = gaussianKernel(settings_.blur_sigma);
-  const int radius = int(kernel.size() / 2), W = int(width_), H = int(height_);
-  std::vector<float> line(std::size_t(W + 2 * radius));  // one row with replicated borders
-  for (int i = 0; i < H; ++i) {
-    const float *in = &frame_[std::size_t(i) * W];
-    std::fill(line.begin(), line.begin() + radius, in[0]);
-    std::copy(in, in + W, line.begin() + radius);
-    std::fill(line.begin() + radius + W, line.end(), in[W - 1]);
-    float *out = &scratch_[std::size_t(i) * W];
-    for (int j = 0; j < W; ++j) out[j] = 0;
-    for (int k = 0; k <= 2 * radius; ++k) {
-      const float w = kernel[k];
-      const float *shifted = &line[k];
-      for (int j = 0; j < W; ++j) out[j] += w * shifted[j];
-    }
-  }
-  for (int i = 0; i < H; ++i) {
-    float *out = &frame_[std::size_t(i) * W];
-    for (int j = 0; j < W; ++j) out[j] = 0;
-    for (int k = -radius; k <= radius; ++k) {
-      const float w = kernel[k + radius];
-      const float *in = &scratch_[std::size_t(std::clamp(i + k, 0, H - 1)) * W];
-      for (int j = 0; j < W; ++j) out[j] += w * in[j];
-    }
-  }
-}
-
-/// Gaussian noise: a frame needs width × height values, so they come from a
-/// quantile table, five per 64-bit draw of the renderer's mt19937_64.
-namespace {
-
-/// Φ⁻¹((k + ½)/n) for k = 0 … n−1: drawing a level uniformly gives a
-/// Gaussian sample quantised to 1/n in probability, far finer than the grey
-/// levels the image is rounded to, at the cost of a table lookup.
-std::vector<float> gaussianQuantiles(int n) {
-  std::vector<float> table(n);
-  for (int k = 0; k < n; ++k) {
-    const double p = (k + 0.5) / n;
-    double x = 0;
-    for (int it = 0; it < 50; ++it) {  // Newton on Φ(x) = p
-      const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
-      const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI);
-      const double step = (cdf - p) / pdf;
-      x -= step;
-      if (std::fabs(step) < 1e-12) break;
-    }
-    table[k] = float(x);
-  }
-  return table;
-}
-
-constexpr int kQuantileBits = 12;
-
-}  // namespace
-
-void Renderer::applyNoise() {
-  if (settings_.noise_sigma <= 0.0) return;
-  if (gaussian_quantiles_.empty()) gaussian_quantiles_ = gaussianQuantiles(1 << kQuantileBits);
-  const float sigma = float(settings_.noise_sigma);
-  constexpr std::uint64_t kMask = (1u << kQuantileBits) - 1;
-  constexpr int kPerDraw = 64 / kQuantileBits;  // five 12-bit levels per 64-bit draw
-  const std::size_t n = frame_.size();
-  for (std::size_t k = 0; k < n;) {
-    std::uint64_t bits = noise_engine_();
-    for (int d = 0; d < kPerDraw && k < n; ++d, bits >>= kQuantileBits)
-      frame_[k++] += sigma * gaussian_quantiles_[bits & kMask];
-  }
-}
-
-void Renderer::writeImage(vpImage<unsigned char> &I) const {
-  if (I.getWidth() != width_ || I.getHeight() != height_) I.resize(height_, width_);
-  unsigned char *out = I.bitmap;
-  for (std::size_t k = 0; k < frame_.size(); ++k)
-    out[k] = static_cast<unsigned char>(std::clamp(frame_[k], 0.f, 255.f) + 0.5f);  // rounds: value >= 0
 }
 
 }  // namespace primservo

@@ -17,8 +17,17 @@
 // approach the ambient level linearly (not as a square root) at the limbs,
 // where n.l -> 0, so silhouettes are clean steps for the edge trackers.
 // Squares are flat and uniform (kSquareGrey).
+//
+// How (RendererRows.cpp): each row only visits the span of pixels its
+// primitives can touch, computed from their projection (the two limb lines of
+// a cylinder, the contour conic of a sphere, the projected square); pixel
+// centres are shaded in closed form along the ray; a pixel a silhouette
+// crosses gets its exact area coverage from the edge line(s), and only the
+// rare pixels with more than one edge (an end disc, an occlusion) are
+// supersampled. Noise and the conversion to 8 bits are one pass.
 
 #include <array>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -26,6 +35,8 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
 
+#include "GaussianNoise.h"
+#include "PixelCoverage.h"
 #include "Scene.h"
 
 namespace primservo {
@@ -55,11 +66,19 @@ class Renderer {
   unsigned width() const { return width_; }
   unsigned height() const { return height_; }
 
+  /// Pixels of the last frame whose coverage came from supersampling rather
+  /// than from the edge lines in closed form (for tests and the bench).
+  std::size_t supersampledPixels() const { return supersampled_; }
+
  private:
   /// Pixel rectangle (inclusive) outside which a primitive cannot be seen.
   struct PixelBox {
     int jmin = 0, jmax = -1, imin = 0, imax = -1;
-    bool contains(int i, int j) const { return i >= imin && i <= imax && j >= jmin && j <= jmax; }
+  };
+  /// Columns [lo, hi] of one row that a primitive can touch (empty: lo > hi).
+  struct Span {
+    int lo = 0, hi = -1;
+    bool contains(int j) const { return j >= lo && j <= hi; }
   };
   /// Cylinder in the camera frame, with the ray-independent terms of its quadric.
   struct CylinderInView {
@@ -71,6 +90,8 @@ class Renderer {
     bool closed;
     int id;
     PixelBox box;
+    bool has_limbs = false;     ///< camera outside the cylinder: the limbs are two lines
+    std::array<HalfPlane, 2> limbs;  ///< the side of each limb line the cylinder is on
   };
   struct SphereInView {
     Vec3 c;
@@ -78,6 +99,7 @@ class Renderer {
     double radius;
     int id;
     PixelBox box;
+    bool has_contour = false;  ///< in front of the camera and large enough for a straight edge per pixel
   };
   struct SquareInView {
     Vec3 n, e1, e2;  ///< unit normal and edge directions
@@ -85,6 +107,8 @@ class Renderer {
     double half_side;
     int id;
     PixelBox box;
+    bool has_outline = false;  ///< all corners in front: a convex quadrilateral
+    std::array<HalfPlane, 4> edges;
   };
   /// What the ray through one image point sees: grey level and surface id
   /// (primitive index * 4 + part, or -1 for the background).
@@ -96,34 +120,47 @@ class Renderer {
 
   void prepareFrame(const vpHomogeneousMatrix &cMo);
   PixelBox projectedBox(const std::vector<Vec3> &corners_in_camera) const;
-  Sample castRay(double x, double y, int i, int j) const;
-  void castPixelCentres();
-  void supersampleSilhouettes();
-  bool cornersDisagree(int i, int j, int centre_id) const;
-  void applyLightGradient();
-  void applyBlur();
-  void applyNoise();
-  void writeImage(vpImage<unsigned char> &I) const;
+  void computeSpans();
+  Span sphereSpan(const SphereInView &s, int i) const;
+  /// Nearest surface along the ray through normalised (x, y); `spans` are
+  /// the primitives' spans of the row, j the column, for the culling.
+  Sample castRay(double x, double y, const Span *spans, int j) const;
+  Sample castPixel(double u, double v, const Span *spans, int j) const;
+  void castPixelCentres(bool background_everywhere);
+  void resolveSilhouettes();
+  /// Grey level of a silhouette pixel from the edge lines in closed form;
+  /// false when the pixel needs supersampling.
+  bool exactCoverage(int i, int j, int id, const std::array<Sample, 4> &corners, float &grey) const;
+  float supersample(int i, int j) const;
+  int idAt(int i, int j) const;
+  float backgroundAt(std::size_t k) const;
+  void writeImage(vpImage<unsigned char> &I);
   void buildBackground();
 
   std::vector<Primitive> scene_;
   vpCameraParameters cam_;
   unsigned width_, height_;
   RenderSettings settings_;
-  std::mt19937_64 noise_engine_;
-  std::vector<float> gaussian_quantiles_;  ///< Φ⁻¹ at 4096 equally likely levels
+  bool plain_;  ///< flat background, no gradient, no blur: the pixels off the spans are the background level
+  GaussianNoise noise_;
+  std::array<float, GaussianNoise::kLevels> noise_grey_;       ///< σ Φ⁻¹ + ½ (the ½ rounds)
+  std::array<std::uint8_t, GaussianNoise::kLevels> noisy_background_;  ///< the plain background plus each level
 
-  // Per-frame data: the scene in the camera frame.
+  // Per-frame data: the scene in the camera frame, and each row's spans
+  // (cylinders, then spheres, then squares).
   std::vector<CylinderInView> cylinders_;
   std::vector<SphereInView> spheres_;
   std::vector<SquareInView> squares_;
-  PixelBox union_box_;
+  std::vector<Span> spans_;      ///< height × primitives
+  std::vector<Span> row_span_;   ///< union of each row's spans
+  std::size_t supersampled_ = 0;
 
   // Buffers, allocated once (width * height, row-major).
   std::vector<float> background_;  ///< plain or textured background, without the gradient
-  std::vector<float> frame_;       ///< grey levels being built
+  std::vector<float> frame_;       ///< grey levels being built (valid on the row spans when plain_)
   std::vector<float> scratch_;     ///< blur's intermediate pass
-  std::vector<int> ids_;           ///< surface id at each pixel centre
+  std::vector<int> ids_;           ///< surface id at each pixel centre (valid on the row spans)
+  std::vector<std::uint16_t> levels_;  ///< one row of noise levels
   std::vector<std::array<double, 2>> subpixel_offsets_;  ///< supersampling pattern, pixels
 };
 
