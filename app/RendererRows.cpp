@@ -167,17 +167,30 @@ void Renderer::resolveSilhouettes() {
   for (int i = 0; i < H; ++i) {
     const Span &all = row_span_[i];
     const Span *spans = &spans_[std::size_t(i) * P];
+    // Columns where the rows above and below hold valid ids too: a direct 3x3 comparison.
+    Span common{std::max(all.lo, 1), std::min(all.hi, W - 2)};
+    for (int ii : {i - 1, i + 1})
+      if (ii >= 0 && ii < H) common.lo = std::max(common.lo, row_span_[ii].lo), common.hi = std::min(common.hi, row_span_[ii].hi);
+    const int *above = i > 0 ? &ids_[std::size_t(i - 1) * W] : nullptr;
+    const int *here = &ids_[std::size_t(i) * W];
+    const int *below = i + 1 < H ? &ids_[std::size_t(i + 1) * W] : nullptr;
     for (int j = all.lo; j <= all.hi; ++j) {
-      const int id = ids_[std::size_t(i) * W + j];
+      const int id = here[j];
       bool uniform = true;
-      for (int di = -1; di <= 1 && uniform; ++di) {
-        const int ii = i + di;
-        if (ii < 0 || ii >= H) continue;
-        for (int dj = -1; dj <= 1; ++dj) {
-          const int jj = j + dj;
-          if (jj >= 0 && jj < W && idAt(ii, jj) != id) {
-            uniform = false;
-            break;
+      if (common.contains(j)) {
+        uniform = here[j - 1] == id && here[j + 1] == id;
+        if (above) uniform = uniform && above[j - 1] == id && above[j] == id && above[j + 1] == id;
+        if (below) uniform = uniform && below[j - 1] == id && below[j] == id && below[j + 1] == id;
+      } else {
+        for (int di = -1; di <= 1 && uniform; ++di) {
+          const int ii = i + di;
+          if (ii < 0 || ii >= H) continue;
+          for (int dj = -1; dj <= 1; ++dj) {
+            const int jj = j + dj;
+            if (jj >= 0 && jj < W && idAt(ii, jj) != id) {
+              uniform = false;
+              break;
+            }
           }
         }
       }
