@@ -43,7 +43,7 @@ demo: app
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
 
 bench: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target primservo test_renderer
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo bench_render bench_control bench_tracking
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:

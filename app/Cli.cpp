@@ -88,6 +88,8 @@ int runCli(int argc, char **argv) {
       ->check(atLeast(0));
   simulate_cmd->add_option("--iterations", simulate.iterations, "override control.iterations")->check(atLeast(1));
   simulate_cmd->add_option("--video", simulate.video, "write the annotated frames as a video (needs OpenCV)");
+  simulate_cmd->add_flag("--geometric", simulate.geometric,
+                         "features from the geometry plus render.feature_noise: no rendering, no tracking (fast sweeps)");
   simulate_cmd->add_flag("--quiet,-q", simulate.quiet, "no progress line");
 
   RunOptions run;

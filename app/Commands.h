@@ -19,6 +19,7 @@ struct SimulateOptions {
   std::string video;    ///< optional annotated video output
   bool quiet = false;
   std::optional<int> iterations;  ///< overrides control.iterations
+  bool geometric = false;  ///< features from the geometry (+ render.feature_noise): no rendering, no tracking
 };
 
 struct RunOptions {

@@ -48,6 +48,7 @@ struct RenderSettings {
   double background = 60.0;   ///< background grey level
   bool textured_background = false;  ///< adds smooth noise of at most +-15 grey levels
   double light_gradient = 0.0;  ///< grey levels added from left to right edge of the image
+  double feature_noise = 0.0;   ///< simulate --geometric: Gaussian noise on every feature of s (its own unit)
 };
 
 class Renderer {

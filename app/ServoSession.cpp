@@ -77,10 +77,16 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
 }
 
 void ServoSession::updateFeatures() {
+  std::vector<ImageMeasurement> measurements;
+  for (const auto &tracker : trackers_) measurements.push_back(tracker->measurement());
+  measure(measurements);
+}
+
+void ServoSession::measure(const std::vector<ImageMeasurement> &measurements) {
   // Against the motion the applied velocity predicts (simulate), else against the previous frame.
   const std::vector<double> previous = motion_known_ && !predicted_.empty() ? predicted_ : features_.current();
   try {
-    for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
+    for (size_t k = 0; k < features_.blocks.size(); ++k) features_.blocks[k]->setCurrentFromImage(measurements.at(k));
   } catch (const std::exception &error) {
     // A degenerate measurement (coincident limbs, a flat ellipse) is a loss, not a crash.
     throw TrackingLost(std::string("the tracked image is degenerate: ") + error.what());

@@ -38,6 +38,9 @@ class ServoSession {
   /// Updates s from the trackers as they are now (after reinitTracker()). Throws
   /// TrackingLost on a jump, except right after a (re)initialisation.
   void updateFeatures();
+  /// Updates s from measurements given in place of the trackers' (simulate
+  /// --geometric), one per primitive, with the same checks.
+  void measure(const std::vector<ImageMeasurement> &measurements);
 
   /// T_c at an iteration (eq. 12) with the secondary schedule's terms.
   vpColVector control(int iteration);

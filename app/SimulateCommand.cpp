@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 
 #include <visp3/core/vpImageConvert.h>
@@ -15,6 +16,7 @@
 #include "DesiredFeatures.h"
 #include "FrameWriter.h"
 #include "FeatureBlocks.h"
+#include "GeometricMeasurement.h"
 #include "Progress.h"
 #include "Renderer.h"
 #include "RunLog.h"
@@ -67,9 +69,15 @@ int runSimulate(const SimulateOptions &options) {
   // render.camera perturb them; the controller keeps the task's model.
   const CameraSpec &render_camera = task.render.camera ? *task.render.camera : task.camera;
   const std::vector<Primitive> &world = task.render.scene.empty() ? task.scene : task.render.scene;
-  Renderer renderer(world, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
+  std::optional<Renderer> renderer;
+  if (!options.geometric)
+    renderer.emplace(world, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
   FeatureStack truth = makeFeatureStack(world);
   setDesiredFeatures(task, truth);  // only as the reference the ground truth is aligned with
+  // --geometric: the measurements come from the true geometry (its own copy: the ground truth below stays exact).
+  FeatureStack sensed_world = makeFeatureStack(world);
+  setDesiredFeatures(task, sensed_world);
+  GeometricMeasurement geometric(sensed_world, task.render.settings.feature_noise, task.render.settings.seed);
 
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
@@ -79,13 +87,14 @@ int runSimulate(const SimulateOptions &options) {
   robot.setSamplingTime(task.control.dt);
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
 
-  StageTimes render_times, track_times, control_times;
+  StageTimes render_times, track_times, control_times, log_times;
   RunOutcome outcome;
   Progress progress("simulate", task.control.iterations, options.quiet);
   auto summary = [&](const std::string &failure) {
     nlohmann::json j = commonSummary(task, session, outcome, "simulate", options.task_path, failure);
     j["timing_us"] = {{"render", render_times.summary()}, {"track", track_times.summary()},
-                      {"control", control_times.summary()}};
+                      {"control", control_times.summary()}, {"log", log_times.summary()}};
+    j["geometric"] = options.geometric;
     writeSummary(options.out_dir, j);
   };
 
@@ -95,8 +104,10 @@ int runSimulate(const SimulateOptions &options) {
       vpHomogeneousMatrix cMo = robot.getPosition().inverse();  // cMw: the world is the object's frame at k = 0
       if (task.target && k >= task.target->from) cMo = cMo * task.target->wMo((k - task.target->from) * task.control.dt);
       auto start = Clock::now();
-      renderer.render(cMo, I);
-      render_times.add(microsecondsSince(start));
+      if (!options.geometric) {
+        renderer->render(cMo, I);
+        render_times.add(microsecondsSince(start));
+      }
 
       LogRow row;
       row.iteration = k;
@@ -105,7 +116,9 @@ int runSimulate(const SimulateOptions &options) {
       vpColVector v(6, 0.0);
       start = Clock::now();
       try {
-        if (k == 0) {
+        if (options.geometric) {
+          session.measure(geometric.measure(cMo));
+        } else if (k == 0) {
           std::vector<TrackerSeed> seeds;
           for (const auto &primitive : world)
             seeds.push_back(seedFromGeometry(primitive, cMo, render_camera.cam, render_camera.width, render_camera.height));
@@ -136,10 +149,12 @@ int runSimulate(const SimulateOptions &options) {
       row.s = session.s();
       row.s_d = session.s_d();
       for (int i = 0; i < 6; ++i) row.v[i] = v[i];
+      start = Clock::now();
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
+      log_times.add(microsecondsSince(start));
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
-      if (frames.wants(k)) {
+      if (frames.wants(k) && !options.geometric) {
         vpImage<vpRGBa> annotated;
         vpImageConvert::convert(I, annotated);
         session.draw(annotated);

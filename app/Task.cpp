@@ -326,7 +326,7 @@ RenderSpec readRender(const Reader &r) {
   RenderSpec spec;
   if (!r.node().IsDefined()) return spec;
   r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera",
-              "scene"});
+              "scene", "feature_noise"});
   auto &s = spec.settings;
   s.noise_sigma = r.get<double>("noise_sigma", s.noise_sigma);
   if (s.noise_sigma < 0) r.fail("noise_sigma", "must be >= 0");
@@ -336,6 +336,8 @@ RenderSpec readRender(const Reader &r) {
   s.background = r.get<double>("background", s.background);
   s.textured_background = r.get<bool>("textured_background", s.textured_background);
   s.light_gradient = r.get<double>("light_gradient", s.light_gradient);
+  s.feature_noise = r.get<double>("feature_noise", s.feature_noise);
+  if (s.feature_noise < 0) r.fail("feature_noise", "must be >= 0");
   return spec;
 }
 

@@ -34,11 +34,17 @@ namespace {
 std::vector<std::map<std::string, double>> readGroundTruth(const std::string &path) {
   std::ifstream in(path);
   std::string line;
+  auto strip = [](std::string &text) {  // the csv module ends rows with \r\n
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+  };
   std::getline(in, line);
+  strip(line);
   std::vector<std::string> names;
   for (std::stringstream header(line); std::getline(header, line, ',');) names.push_back(line);
   std::vector<std::map<std::string, double>> rows;
   while (std::getline(in, line)) {
+    strip(line);
+    if (line.empty()) continue;
     std::stringstream fields(line);
     std::map<std::string, double> row;
     for (const auto &name : names) {
