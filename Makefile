@@ -43,7 +43,7 @@ demo: app
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
 
 bench: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target primservo bench_render bench_control bench_tracking
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo bench_render bench_control bench_tracking bench_startup_floor
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:

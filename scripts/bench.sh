@@ -77,10 +77,14 @@ with tempfile.TemporaryDirectory() as tmp:
             G["cpu"].append(cpu), G.__setitem__("iterations", s["iterations"])
             G["per_iter"].append(sum(s["timing_us"][st]["median"] for st in ("track", "control", "log")))
     # Start-up: the bare process, and the first iteration of a run.
-    version = [timed([primservo, "--version"]) for _ in range(5)]
+    version, floor = [], []
+    for _ in range(5):
+        version.append(timed([primservo, "--version"]))
+        floor.append(timed([f"{build}/bench/bench_startup_floor"]))
     first = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/first", "-q", "--iterations", "1"])
              for _ in range(5)]
-libraries = len(subprocess.run(["ldd", primservo], capture_output=True, text=True).stdout.strip().splitlines())
+def libraries(path):
+    return len(subprocess.run(["ldd", path], capture_output=True, text=True).stdout.strip().splitlines())
 
 result["loop"] = {}
 for t, L in loop.items():
@@ -93,7 +97,9 @@ result["geometric"] = {t: {"iterations": G["iterations"], "cpu_s": med(G["cpu"])
                            "iterations_per_s_in_loop": 1e6 / med(G["per_iter"])} for t, G in geo.items()}
 result["startup"] = {"version_cpu_s": med(c for _, c in version), "version_wall_s": med(w for w, _ in version),
                      "first_iteration_cpu_s": med(c for _, c in first), "first_iteration_wall_s": med(w for w, _ in first),
-                     "shared_libraries": libraries}
+                     "shared_libraries": libraries(primservo),
+                     "floor_cpu_s": med(c for _, c in floor), "floor_wall_s": med(w for w, _ in floor),
+                     "floor_shared_libraries": libraries(f"{build}/bench/bench_startup_floor")}
 try:  # Corke's Machine Vision Toolbox, when installed (pip install machinevision-toolbox-python)
     result["corke_ibvs"] = json.loads(subprocess.run([".venv-bench/bin/python", "bench/corke_ibvs.py"], check=True,
                                                      capture_output=True, text=True).stdout)
@@ -135,6 +141,8 @@ for t, G in result["geometric"].items():
 s = result["startup"]
 row("start-up: primservo --version", f"{1000 * s['version_cpu_s']:.0f} ms", "", "",
     f"{1000 * s['version_wall_s']:.0f} ms wall, {s['shared_libraries']} shared libraries")
+row("start-up floor: ViSP core/me/features/vs only", f"{1000 * s['floor_cpu_s']:.0f} ms", "", "",
+    f"{1000 * s['floor_wall_s']:.0f} ms wall, {s['floor_shared_libraries']} shared libraries (no visp_io, visp_robot, OpenCV video)")
 row("start-up: to the first iteration", f"{1000 * s['first_iteration_cpu_s']:.0f} ms", "", "",
     f"{1000 * s['first_iteration_wall_s']:.0f} ms wall (simulate cylinder --iterations 1)")
 print(f"written: {out}/bench.json")

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -588,39 +587,6 @@ TEST(Renderer, OpenCylinderSeenAlongItsAxisShowsItsInside) {
   tube.closed = true;
   const vpImage<unsigned char> J = renderOnce({tube}, pose(0, 0, 1.4, 0, 0, 0));
   EXPECT_EQ(J[240][320], Renderer::kAmbient + Renderer::kDiffuse);  // the end disc faces the light
-}
-
-/// Median render time of a 640x480 frame. Prints, does not assert.
-double medianRenderMs(const std::vector<Primitive> &scene, const vpHomogeneousMatrix &cMo,
-                      const RenderSettings &settings) {
-  Renderer renderer(scene, testCamera(), kWidth, kHeight, settings);
-  vpImage<unsigned char> I;
-  std::vector<double> ms;
-  for (int k = 0; k < 60; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer.render(cMo, I);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
-}
-
-// A benchmark, not a test: `make bench` runs it (disabled in ctest).
-TEST(RendererBenchmark, DISABLED_PrintsMedianRenderTime) {
-  SpherePrimitive sphere;
-  sphere.radius = 0.018;
-  const vpHomogeneousMatrix cylinder_pose = pose(0.05, -0.02, 1.0, 10, 5, 20);
-  const vpHomogeneousMatrix sphere_pose = pose(0.01, 0.02, 0.5, 0, 0, 0);
-  RenderSettings noisy;
-  noisy.noise_sigma = 2.0;
-  RenderSettings blurred_noisy = noisy;
-  blurred_noisy.blur_sigma = 1.0;
-  std::cout << "median render time 640x480:\n"
-            << "  cylinder            " << medianRenderMs({testCylinder()}, cylinder_pose, {}) << " ms\n"
-            << "  sphere              " << medianRenderMs({sphere}, sphere_pose, {}) << " ms\n"
-            << "  cylinder + noise    " << medianRenderMs({testCylinder()}, cylinder_pose, noisy) << " ms\n"
-            << "  cylinder + blur + noise " << medianRenderMs({testCylinder()}, cylinder_pose, blurred_noisy)
-            << " ms\n";
 }
 
 }  // namespace
