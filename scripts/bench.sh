@@ -129,7 +129,7 @@ row("control step (cylinder, 4 features)", f"{c['task_function_us']:.2f} µs", f
 for t, L in result["loop"].items():
     st = L["stage_median_us"]
     row(f"simulate {t} ({L['iterations']} it.)", f"{L['iterations_per_s']:.0f} it/s", "", "",
-        f"{L['cpu_s']:.2f} s CPU, {L['wall_s']:.2f} s wall; per it. render {st['render']:.0f} / track {st['track']:.0f}"
+        f"{L['cpu_s']:.2f} s CPU, {L['wall_s']:.2f} s wall; per it. (wall) render {st['render']:.0f} / track {st['track']:.0f}"
         f" / control {st['control']:.0f} / log {st['log']:.0f} µs")
 for t, G in result["geometric"].items():
     ref = result["corke_ibvs"]
