@@ -4,8 +4,21 @@ file(GLOB PRIMSERVO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 list(REMOVE_ITEM PRIMSERVO_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(primservo_app STATIC ${PRIMSERVO_APP_SOURCES})
 target_include_directories(primservo_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(primservo_app PUBLIC visp_ext yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+# No visp_io, no OpenCV video or codecs here: they and their ~220 shared
+# libraries live in the image-file plugin, loaded when a run reads or writes
+# image files (ImageFiles.h), so that every other process starts fast.
+target_link_libraries(primservo_app PUBLIC visp_ext yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
+                      opencv_imgproc ${CMAKE_DL_LIBS})
 target_include_directories(primservo_app SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_library(primservo_image_files MODULE plugins/ImageFilesPlugin.cpp)
+target_include_directories(primservo_image_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(primservo_image_files SYSTEM PRIVATE ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(primservo_image_files PRIVATE visp_core visp_io opencv_core opencv_videoio)
+set_target_properties(primservo_image_files PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+set_source_files_properties(ImageFiles.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "PRIMSERVO_IMAGE_FILES_PLUGIN=\"$<TARGET_FILE:primservo_image_files>\"")
+add_dependencies(primservo_app primservo_image_files)
 
 add_executable(primservo main.cpp)
 target_link_libraries(primservo PRIVATE primservo_app)

@@ -1,4 +1,5 @@
 #include "ImageSource.h"
+#include "ImageFiles.h"
 
 #include <visp3/core/vpImageTools.h>
 
@@ -11,8 +12,6 @@
 #include <unistd.h>
 
 #include <visp3/core/vpException.h>
-#include <visp3/io/vpImageIo.h>
-#include <visp3/io/vpVideoReader.h>
 
 #include "Task.h"
 
@@ -98,7 +97,7 @@ bool isVideoFile(const std::string &images) {
 }
 
 struct ImageSource::Video {
-  vpVideoReader reader;
+  std::unique_ptr<VideoInput> reader{imageFiles().new_video_input()};
   bool first_pending = true;  ///< open() already read the first frame
   vpImage<unsigned char> first_frame;
 };
@@ -166,16 +165,12 @@ void ImageSource::openPattern() {
 void ImageSource::openVideo() {
   if (!fs::is_regular_file(options_.images)) throw ConfigError(options_.images, kKey, "no such video file");
   video_ = std::make_unique<Video>();
-  auto &reader = video_->reader;
+  VideoInput &reader = *video_->reader;
   StderrCapture capture;
   try {
-    reader.setFileName(options_.images);
-    if (options_.first >= 0) reader.setFirstFrameIndex(options_.first);
-    if (options_.last >= 0) reader.setLastFrameIndex(options_.last);
-    reader.setFrameStep(step_);
-    reader.open(video_->first_frame);
-    first_ = reader.getFirstFrameIndex();
-    last_ = reader.getLastFrameIndex();
+    reader.open(options_.images, options_.first, options_.last, step_, video_->first_frame);
+    first_ = reader.firstIndex();
+    last_ = reader.lastIndex();
   } catch (const vpException &e) {
     capture.restore();
     throw ConfigError(options_.images, kKey, "cannot read the video (" + e.getStringMessage() + ")");
@@ -194,10 +189,10 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
       next_ = first_ + step_;
       return true;
     }
-    if (next_ > last_ || video_->reader.end()) return false;
+    if (next_ > last_ || video_->reader->end()) return false;
     StderrCapture capture;
     try {
-      video_->reader.acquire(I);
+      video_->reader->acquire(I);
     } catch (const vpException &e) {
       const std::string printed = capture.restore();
       throw ConfigError(options_.images, kKey,
@@ -219,7 +214,7 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
   const std::string file = fileOf(next_);
   StderrCapture capture;
   try {
-    vpImageIo::read(I, file);
+    imageFiles().read(I, file);
   } catch (const vpException &e) {
     const std::string printed = capture.restore();
     throw ConfigError(file, "", withDetail("cannot read the image (" + e.getStringMessage() + ")", printed));

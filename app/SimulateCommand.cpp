@@ -1,6 +1,6 @@
 // `primservo simulate`: the closed loop on rendered images. Each iteration
 // renders the scene from the camera's pose, tracks it, computes T_c with the
-// task function and lets vpSimulatorCamera integrate it over dt.
+// task function and lets the simulated camera integrate it over dt.
 
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +9,6 @@
 
 
 #include <visp3/core/vpImageConvert.h>
-#include <visp3/robot/vpSimulatorCamera.h>
 
 #include "Cli.h"
 #include "Commands.h"
@@ -22,6 +21,7 @@
 #include "RunLog.h"
 #include "RunOutcome.h"
 #include "ServoSession.h"
+#include "SimulatedCamera.h"
 #include "Task.h"
 
 namespace primservo {
@@ -44,17 +44,10 @@ void checkSimulatable(const Task &task) {
   }
 }
 
-/// What the camera really does with T_c: vpSimulatorCamera scales a velocity
+/// What the camera really does with T_c: the simulated camera scales a velocity
 /// beyond its limits down (1 m/s, 90°/s). The schedule, the target-motion
 /// estimate and the jump check must hear of the velocity applied.
-vpColVector saturated(const vpSimulatorCamera &robot, const vpColVector &v) {
-  vpColVector v_max(6);
-  for (int i = 0; i < 3; ++i) {
-    v_max[i] = robot.getMaxTranslationVelocity();
-    v_max[i + 3] = robot.getMaxRotationVelocity();
-  }
-  return vpRobot::saturateVelocities(v, v_max);
-}
+vpColVector saturated(const vpColVector &v) { return SimulatedCamera::saturate(v); }
 
 }  // namespace
 
@@ -83,8 +76,7 @@ int runSimulate(const SimulateOptions &options) {
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
 
-  vpSimulatorCamera robot;
-  robot.setSamplingTime(task.control.dt);
+  SimulatedCamera robot(task.control.dt);
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
 
   StageTimes render_times, track_times, control_times, log_times;
@@ -101,7 +93,7 @@ int runSimulate(const SimulateOptions &options) {
   try {
     vpImage<unsigned char> I;
     for (int k = 0; k < task.control.iterations; ++k) {
-      vpHomogeneousMatrix cMo = robot.getPosition().inverse();  // cMw: the world is the object's frame at k = 0
+      vpHomogeneousMatrix cMo = robot.position().inverse();  // cMw: the world is the object's frame at k = 0
       if (task.target && k >= task.target->from) cMo = cMo * task.target->wMo((k - task.target->from) * task.control.dt);
       auto start = Clock::now();
       if (!options.geometric) {
@@ -137,7 +129,7 @@ int runSimulate(const SimulateOptions &options) {
         row.err_norm = NAN;
         row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
-        robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+        robot.setVelocity(v);
         break;
       }
 
@@ -162,8 +154,8 @@ int runSimulate(const SimulateOptions &options) {
       }
       progress.update(k, row.err_norm, session.phase(k));
 
-      const vpColVector applied = saturated(robot, v);
-      robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
+      const vpColVector applied = saturated(v);
+      robot.setVelocity(applied);
       session.applied(k, applied);
     }
   } catch (const std::exception &error) {

@@ -6,7 +6,7 @@ foreach(source ${PRIMSERVO_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-  target_link_libraries(${name} PRIVATE primservo_app GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE primservo_app ${VISP_LIBRARIES} GTest::gtest GTest::gtest_main)  # tests read and write images
   target_compile_definitions(${name} PRIVATE
     PRIMSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PRIMSERVO_EXECUTABLE="$<TARGET_FILE:primservo>")
