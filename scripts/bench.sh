@@ -83,6 +83,8 @@ with tempfile.TemporaryDirectory() as tmp:
         floor.append(timed([f"{build}/bench/bench_startup_floor"]))
     first = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/first", "-q", "--iterations", "1"])
              for _ in range(5)]
+    with_files = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/files", "-q", "--iterations", "1",
+                         "--save-frames", "1"]) for _ in range(5)]
 def libraries(path):
     return len(subprocess.run(["ldd", path], capture_output=True, text=True).stdout.strip().splitlines())
 
@@ -98,6 +100,8 @@ result["geometric"] = {t: {"iterations": G["iterations"], "cpu_s": med(G["cpu"])
 result["startup"] = {"version_cpu_s": med(c for _, c in version), "version_wall_s": med(w for w, _ in version),
                      "first_iteration_cpu_s": med(c for _, c in first), "first_iteration_wall_s": med(w for w, _ in first),
                      "shared_libraries": libraries(primservo),
+                     "first_iteration_with_image_files_cpu_s": med(c for _, c in with_files),
+                     "first_iteration_with_image_files_wall_s": med(w for w, _ in with_files),
                      "floor_cpu_s": med(c for _, c in floor), "floor_wall_s": med(w for w, _ in floor),
                      "floor_shared_libraries": libraries(f"{build}/bench/bench_startup_floor")}
 try:  # Corke's Machine Vision Toolbox, when installed (pip install machinevision-toolbox-python)
@@ -141,9 +145,11 @@ for t, G in result["geometric"].items():
 s = result["startup"]
 row("start-up: primservo --version", f"{1000 * s['version_cpu_s']:.0f} ms", "", "",
     f"{1000 * s['version_wall_s']:.0f} ms wall, {s['shared_libraries']} shared libraries")
-row("start-up floor: ViSP core/me/features/vs only", f"{1000 * s['floor_cpu_s']:.0f} ms", "", "",
-    f"{1000 * s['floor_wall_s']:.0f} ms wall, {s['floor_shared_libraries']} shared libraries (no visp_io, visp_robot, OpenCV video)")
 row("start-up: to the first iteration", f"{1000 * s['first_iteration_cpu_s']:.0f} ms", "", "",
     f"{1000 * s['first_iteration_wall_s']:.0f} ms wall (simulate cylinder --iterations 1)")
+row("start-up: first iteration, saving a PNG", f"{1000 * s['first_iteration_with_image_files_cpu_s']:.0f} ms", "", "",
+    f"{1000 * s['first_iteration_with_image_files_wall_s']:.0f} ms wall (--save-frames 1: loads the image-file plugin)")
+row("start-up floor: ViSP core/me/features/vs only", f"{1000 * s['floor_cpu_s']:.0f} ms", "", "",
+    f"{1000 * s['floor_wall_s']:.0f} ms wall, {s['floor_shared_libraries']} shared libraries (no visp_io, visp_robot, OpenCV video)")
 print(f"written: {out}/bench.json")
 PY
