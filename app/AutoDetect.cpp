@@ -1,5 +1,7 @@
 #include "AutoDetect.h"
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -199,6 +201,65 @@ nlohmann::json lineRecord(const DetectedLine &l) {
   return {{"a", {l.a.get_u(), l.a.get_v()}}, {"b", {l.b.get_u(), l.b.get_v()}}, {"support_px", l.support}};
 }
 
+
+/// The predicted line (normalised) in the detector's pixel convention: normal
+/// angle θ in [0, π), u cos θ + v sin θ = ρ.
+DetectedLine pixelLine(const vpCameraParameters &cam, const ImageLine &l) {
+  const double c = std::cos(l.theta) / cam.get_px(), s = std::sin(l.theta) / cam.get_py(), n = std::hypot(c, s);
+  DetectedLine p;
+  p.theta = std::atan2(s, c);
+  p.rho = (l.rho + c * cam.get_u0() + s * cam.get_v0()) / n;
+  if (p.theta < 0) p.theta += M_PI, p.rho = -p.rho;
+  if (p.theta >= M_PI) p.theta -= M_PI, p.rho = -p.rho;
+  return p;
+}
+
+/// How far a detected edge is from a predicted line: the distance of the
+/// edge's middle to it (pixels) plus its angle (degrees, one per pixel).
+double lineGap(const DetectedLine &edge, const DetectedLine &predicted) {
+  const double um = 0.5 * (edge.a.get_u() + edge.b.get_u()), vm = 0.5 * (edge.a.get_v() + edge.b.get_v());
+  bool wrapped;
+  return distanceToLine(predicted, um, vm) + angleGap(edge.theta, predicted.theta, wrapped) * 180 / M_PI;
+}
+
+bool inRoi(const DetectionHint &hint, double u, double v) {
+  if (!hint.roi) return true;
+  const auto &r = *hint.roi;
+  return u >= r[0] && v >= r[1] && u <= r[2] && v <= r[3];
+}
+
+double meanDistance(const std::vector<vpImagePoint> &points, const std::function<double(double, double)> &distance) {
+  double sum = 0;
+  for (const auto &p : points) sum += distance(p.get_u(), p.get_v());
+  return points.empty() ? 0 : sum / points.size();
+}
+
+/// Distance (pixels, first order) from (u, v) to a detected ellipse's contour.
+double ellipseGap(const DetectedEllipse &e, double u, double v) {
+  const double c = std::cos(e.angle), s = std::sin(e.angle), du = u - e.u, dv = v - e.v;
+  const double x = (du * c + dv * s) / e.a, y = (-du * s + dv * c) / e.b, r = std::hypot(x, y);
+  if (r < 1e-9) return e.b;
+  return std::fabs(r - 1) * std::hypot(e.a * x, e.b * y) / r;
+}
+
+/// A line's penalty under the hint (smaller is better); infinite when refused.
+double lineCost(const DetectedLine &l, const DetectionHint &hint, const DetectedLine *predicted) {
+  const double um = 0.5 * (l.a.get_u() + l.b.get_u()), vm = 0.5 * (l.a.get_v() + l.b.get_v());
+  if (!inRoi(hint, um, vm)) return INFINITY;
+  double cost = 0;
+  if (predicted) {
+    const double gap = lineGap(l, *predicted);
+    if (gap > hint.gate_px) return INFINITY;
+    cost += gap;
+  }
+  if (!hint.near.empty()) {
+    const double gap = meanDistance(hint.near, [&](double u, double v) { return distanceToLine(l, u, v); });
+    if (gap > hint.gate_px) return INFINITY;
+    cost += gap;
+  }
+  return cost;
+}
+
 }  // namespace
 
 void ellipseMoments(const DetectedEllipse &e, double &n20, double &n11, double &n02) {
@@ -237,26 +298,45 @@ std::array<vpImagePoint, 2> Detector::seedSegment(const DetectedLine &line) cons
   return {a2, b2};
 }
 
-TrackerSeed Detector::detect(const Primitive &primitive, std::string &description, nlohmann::json &record) {
+TrackerSeed Detector::detect(const Primitive &primitive, std::string &description, nlohmann::json &record,
+                             const DetectionHint &hint) {
   TrackerSeed seed;
   record = {{"type", primitiveTypeName(primitive)}, {"mode", "auto"}};
   if (std::holds_alternative<LinePrimitive>(primitive)) {
+    std::optional<DetectedLine> predicted;
+    if (hint.predicted && hint.predicted->lines.size() == 1) predicted = pixelLine(hint.cam, hint.predicted->lines[0]);
+    // Candidates by increasing distance to the hint (by support without one);
+    // one the border spoils is skipped, not the end of the search.
+    std::vector<std::pair<double, size_t>> order;
     for (size_t k = 0; k < lines_.size(); ++k) {
       if (line_taken_[k]) continue;
+      const double cost = lineCost(lines_[k], hint, predicted ? &*predicted : nullptr);
+      if (std::isfinite(cost)) order.push_back({cost, k});
+    }
+    std::stable_sort(order.begin(), order.end(), [](const auto &x, const auto &y) { return x.first < y.first; });
+    for (const auto &[cost, k] : order) {
+      TrackerSeed candidate;
+      try {
+        candidate.lines.push_back(seedSegment(lines_[k]));
+      } catch (const DetectionFailed &) {
+        continue;
+      }
       const DetectedLine &l = takeLine(k);
-      seed.lines.push_back(seedSegment(l));
       record["lines"] = {lineRecord(l)};
       description = "line " + format("(%.1f, %.1f)-(%.1f, %.1f)", l.a.get_u(), l.a.get_v(), l.b.get_u(), l.b.get_v());
-      return seed;
+      return candidate;
     }
-    throw DetectionFailed("no straight edge found");
+    throw DetectionFailed(hint.empty() ? "no straight edge found" : "no straight edge where it was expected");
   }
   if (std::holds_alternative<CylinderPrimitive>(primitive)) {
     // The two near-parallel lines whose weaker one is the strongest: both limbs must be seen.
+    std::optional<DetectedLine> limb[2];
+    if (hint.predicted && hint.predicted->lines.size() == 2)
+      for (int k = 0; k < 2; ++k) limb[k] = pixelLine(hint.cam, hint.predicted->lines[k]);
     double best = 0;
     size_t bi = 0, bj = 0;
     for (size_t i = 0; i < lines_.size(); ++i) {
-      if (line_taken_[i]) continue;
+      if (line_taken_[i] || !std::isfinite(lineCost(lines_[i], hint, nullptr))) continue;
       for (size_t j = i + 1; j < lines_.size(); ++j) {
         if (line_taken_[j]) continue;
         bool wrapped;
@@ -265,7 +345,16 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
         const double um = 0.5 * (lines_[i].a.get_u() + lines_[i].b.get_u());
         const double vm = 0.5 * (lines_[i].a.get_v() + lines_[i].b.get_v());
         if (distanceToLine(lines_[j], um, vm) < kMinLimbGap) continue;
-        const double score = std::min(lines_[i].support, lines_[j].support);
+        if (!std::isfinite(lineCost(lines_[j], hint, nullptr))) continue;
+        double score = std::min(lines_[i].support, lines_[j].support);
+        if (limb[0]) {
+          // After a loss: the pair must continue the two predicted limbs, either way round.
+          const double straight = std::max(lineGap(lines_[i], *limb[0]), lineGap(lines_[j], *limb[1]));
+          const double crossed = std::max(lineGap(lines_[i], *limb[1]), lineGap(lines_[j], *limb[0]));
+          const double gap = std::min(straight, crossed);
+          if (gap > hint.gate_px) continue;
+          score /= 1 + gap;
+        }
         if (score > best) {
           best = score;
           bi = i;
@@ -273,7 +362,9 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
         }
       }
     }
-    if (best <= 0) throw DetectionFailed("no pair of near-parallel edges found (the two limbs of a cylinder)");
+    if (best <= 0)
+      throw DetectionFailed(hint.empty() ? "no pair of near-parallel edges found (the two limbs of a cylinder)"
+                                         : "no pair of near-parallel edges where the cylinder was expected");
     const DetectedLine &l1 = takeLine(bi), &l2 = takeLine(bj);
     seed.lines.push_back(seedSegment(l1));
     seed.lines.push_back(seedSegment(l2));
@@ -285,8 +376,11 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
   if (std::holds_alternative<SquarePrimitive>(primitive)) {
     for (size_t k = 0; k < quadrilaterals_.size(); ++k) {
       if (quadrilateral_taken_[k]) continue;
-      quadrilateral_taken_[k] = true;
       const auto &q = quadrilaterals_[k];
+      double cu = 0, cv = 0;
+      for (const auto &c : q) cu += c.get_u() / 4, cv += c.get_v() / 4;
+      if (!inRoi(hint, cu, cv)) continue;
+      quadrilateral_taken_[k] = true;
       nlohmann::json corners = nlohmann::json::array();
       for (const auto &c : q) corners.push_back({c.get_u(), c.get_v()});
       record["corners"] = corners;
@@ -298,8 +392,41 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
     throw DetectionFailed("no convex four-cornered contour found (a square's outline)");
   }
   if (std::holds_alternative<SpherePrimitive>(primitive) || std::holds_alternative<EllipsePrimitive>(primitive)) {
+    std::optional<DetectedEllipse> expected;
+    if (hint.predicted && hint.predicted->ellipse) {
+      const ImageEllipse &p = *hint.predicted->ellipse;
+      DetectedEllipse q;
+      q.u = hint.cam.get_u0() + hint.cam.get_px() * p.xc;
+      q.v = hint.cam.get_v0() + hint.cam.get_py() * p.yc;
+      const double n20 = p.n20 * hint.cam.get_px() * hint.cam.get_px(), n02 = p.n02 * hint.cam.get_py() * hint.cam.get_py();
+      const double n11 = p.n11 * hint.cam.get_px() * hint.cam.get_py();
+      const double mean = (n20 + n02) / 2, gap = std::sqrt(std::pow((n20 - n02) / 2, 2) + n11 * n11);
+      q.a = 2 * std::sqrt(std::max(0.0, mean + gap));
+      q.b = 2 * std::sqrt(std::max(0.0, mean - gap));
+      expected = q;
+    }
+    std::vector<std::pair<double, size_t>> order;
     for (size_t k = 0; k < ellipses_.size(); ++k) {
       if (ellipse_taken_[k]) continue;
+      const DetectedEllipse &e = ellipses_[k];
+      if (!inRoi(hint, e.u, e.v)) continue;
+      double cost = 0;
+      if (expected) {
+        const double gap = std::hypot(e.u - expected->u, e.v - expected->v);
+        // The same object: its centre within the gate, its size within a third.
+        if (gap > hint.gate_px || std::fabs(e.a / expected->a - 1) > 0.33 || std::fabs(e.b / expected->b - 1) > 0.33) continue;
+        cost += gap;
+      }
+      if (!hint.near.empty()) {
+        const double gap = meanDistance(hint.near, [&](double u, double v) { return ellipseGap(e, u, v); });
+        if (gap > hint.gate_px) continue;
+        cost += gap;
+      }
+      order.push_back({cost, k});
+    }
+    std::stable_sort(order.begin(), order.end(), [](const auto &x, const auto &y) { return x.first < y.first; });
+    for (const auto &candidate : order) {
+      const size_t k = candidate.second;
       ellipse_taken_[k] = true;
       const DetectedEllipse &e = ellipses_[k];
       seed.has_ellipse = true;
@@ -310,7 +437,8 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
       description = "ellipse centre " + format("(%.1f, %.1f), semi-axes %.1f x %.1f px", e.u, e.v, e.a, e.b);
       return seed;
     }
-    throw DetectionFailed("no closed contour fitted by an ellipse found");
+    throw DetectionFailed(hint.empty() ? "no closed contour fitted by an ellipse found"
+                                       : "no ellipse where it was expected");
   }
   throw DetectionFailed(primitiveTypeName(primitive) + " primitives cannot be detected automatically");
 }

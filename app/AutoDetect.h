@@ -13,12 +13,17 @@
 // Several primitives of one frame are detected in scene order by one
 // Detector: what a primitive took is not offered to the next ones.
 
+#include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImage.h>
+
+#include "ImageMeasurement.h"
 
 #include "Scene.h"
 #include "Tracking.h"
@@ -51,6 +56,19 @@ struct DetectedEllipse {
 /// The second-order moments n_ij = μ_ij / area (pixels², ViSP's convention) of an ellipse.
 void ellipseMoments(const DetectedEllipse &e, double &n20, double &n11, double &n02);
 
+/// What points detection at the right object: pixels it passes near (the
+/// task's `init: {auto: true, near: [...]}`), a region of interest (`roi:`),
+/// and after a loss the predicted measurement with the gate around it. A
+/// candidate outside any of them is refused; the nearest passing one is taken.
+struct DetectionHint {
+  std::vector<vpImagePoint> near;
+  std::optional<std::array<double, 4>> roi;  ///< u0, v0, u1, v1 (pixels)
+  std::optional<ImageMeasurement> predicted; ///< normalised, in the camera below
+  vpCameraParameters cam;
+  double gate_px = 40;  ///< farthest accepted distance to the prediction or to the near points
+  bool empty() const { return near.empty() && !roi && !predicted; }
+};
+
 class Detector {
  public:
   /// Finds the edges, segments and contours of the frame once.
@@ -58,7 +76,8 @@ class Detector {
 
   /// The seed of one primitive (line, cylinder, square, sphere or ellipse), with a
   /// one-line description and a JSON record of what was found. Throws DetectionFailed.
-  TrackerSeed detect(const Primitive &primitive, std::string &description, nlohmann::json &record);
+  TrackerSeed detect(const Primitive &primitive, std::string &description, nlohmann::json &record,
+                     const DetectionHint &hint = {});
 
   const std::vector<DetectedLine> &lines() const { return lines_; }
   const std::vector<DetectedEllipse> &ellipses() const { return ellipses_; }

@@ -59,6 +59,29 @@ vpLine makeLine(const Vec3 &point, const Vec3 &direction, const Vec3 *preferred_
   return line;
 }
 
+/// The rate of each measured line in its own representation (ρ, θ), from the
+/// feature line that stands for the same image line — as it is, or as
+/// (−ρ, θ ± π) after the alignment with s_d.
+std::vector<double> lineMeasurementRates(const ImageMeasurement &m, std::vector<vpFeatureLine *> features,
+                                         const vpColVector &v) {
+  std::vector<vpColVector> rates;
+  for (auto *f : features) rates.push_back(f->interaction() * v);
+  std::vector<double> out;
+  for (const auto &line : m.lines) {
+    double best = INFINITY, sign = 1;
+    size_t match = 0;
+    for (size_t j = 0; j < features.size(); ++j) {
+      const double rho = features[j]->getRho(), theta = features[j]->getTheta();
+      const double same = std::fabs(line.rho - rho) + std::fabs(wrapAngle(line.theta - theta));
+      const double flipped = std::fabs(line.rho + rho) + std::fabs(wrapAngle(line.theta - theta - M_PI));
+      if (same < best) best = same, match = j, sign = 1;
+      if (flipped < best) best = flipped, match = j, sign = -1;
+    }
+    out.push_back(sign * rates[match][0]);
+    out.push_back(rates[match][1]);
+  }
+  return out;
+}
 
 // --- cylinder: two limbs (paper eq. 5–7) -----------------------------------
 class CylinderBlock : public FeatureBlock {
@@ -97,6 +120,10 @@ class CylinderBlock : public FeatureBlock {
   void setCurrentFromPose(const vpHomogeneousMatrix &cMo) override {
     buildCylinderLimbs(cylinder_, cMo, current_[0], current_[1]);
     alignLimbsToDesired(current_[0], current_[1], desired_[0], desired_[1]);
+  }
+  std::vector<double> measurementRate(const ImageMeasurement &m, const vpColVector &v) override {
+    if (!current_depth_needed_) setPlanesFromLines(current_);  // the depth terms of eq. (7)
+    return lineMeasurementRates(m, {&current_[0], &current_[1]}, v);
   }
   std::vector<double> current() const override { return join(current_); }
   std::vector<double> desired() const override { return join(desired_); }
@@ -159,6 +186,15 @@ class SphereBlock : public FeatureBlock {
   void setCurrentFromPose(const vpHomogeneousMatrix &cMo) override {
     sphere_.track(cMo);
     current_.buildFrom(sphere_);
+  }
+  std::vector<double> measurementRate(const ImageMeasurement &m, const vpColVector &v) override {
+    if (!m.ellipse) return {};
+    if (!current_depth_needed_) setDepthFromRadius(current_, radius_);
+    const vpColVector rate = current_.interaction() * v;  // (ẋc, ẏc, μ̇)
+    // The moments scale with μ (a sphere's image stays a near-circle of the same shape).
+    const double scale = current_.getMu() > 0 ? rate[2] / current_.getMu() : 0.0;
+    const ImageEllipse &e = *m.ellipse;
+    return {rate[0], rate[1], e.n20 * scale, e.n11 * scale, e.n02 * scale};
   }
   std::vector<double> current() const override { return {current_.getXc(), current_.getYc(), current_.getMu()}; }
   std::vector<double> desired() const override { return {desired_.getXc(), desired_.getYc(), desired_.getMu()}; }
@@ -237,6 +273,11 @@ class LinesBlock : public FeatureBlock {
       buildFromLine(k, cMo, current_[k]);
       alignLineToReference(current_[k], desired_[k]);
     }
+  }
+  std::vector<double> measurementRate(const ImageMeasurement &m, const vpColVector &v) override {
+    std::vector<vpFeatureLine *> features;
+    for (auto &f : current_) features.push_back(&f);
+    return lineMeasurementRates(m, features, v);  // depth terms of s_d: a line alone does not give its depth
   }
   std::vector<double> current() const override { return join(current_); }
   std::vector<double> desired() const override { return join(desired_); }
@@ -371,6 +412,10 @@ class EllipseBlock : public FeatureBlock {
   }
   void setCurrentFromPose(const vpHomogeneousMatrix &) override {
     throw std::invalid_argument("an ellipse known only in the image has no geometry");
+  }
+  std::vector<double> measurementRate(const ImageMeasurement &, const vpColVector &v) override {
+    const vpColVector rate = current_.interaction() * v;  // the measurement is the feature
+    return {rate[0], rate[1], rate[2], rate[3], rate[4]};
   }
   std::vector<double> current() const override { return values(current_); }
   std::vector<double> desired() const override { return values(desired_); }

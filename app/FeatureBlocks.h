@@ -11,6 +11,8 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
+#include <visp3/core/vpColVector.h>
+
 #include "ImageMeasurement.h"
 #include "Scene.h"
 #include "visp_ext/TaskFunction.h"
@@ -46,6 +48,15 @@ class FeatureBlock {
   /// The next measurement comes from trackers started in an unknown order
   /// (image points, detection): match its lines to the desired ones once.
   virtual void matchOnNextUpdate() {}
+  /// How fast the trackers' measurement m (the last one given to
+  /// setCurrentFromImage(), in the trackers' own order and representation)
+  /// changes under the camera velocity v (paper eq. 3, ṡ = L v, at the
+  /// current features with the depth from the image), flattened as
+  /// flattenMeasurement() does. Empty when the primitive gives no depth.
+  virtual std::vector<double> measurementRate(const ImageMeasurement &m, const vpColVector &v) {
+    (void)m, (void)v;
+    return {};
+  }
   /// s set from the geometry at cMo (for tests and for the linkage at s_d).
   virtual void setCurrentFromPose(const vpHomogeneousMatrix &cMo) = 0;
 

@@ -29,10 +29,10 @@ bool FrameWriter::wants(int iteration, bool force) const {
 
 bool FrameWriter::videoOpen() const { return video_ && video_->writer.isOpened(); }
 
-void FrameWriter::write(int iteration, const vpImage<vpRGBa> &I, bool force) {
+void FrameWriter::write(int iteration, const vpImage<vpRGBa> &I, bool force, long frame) {
   if (save_every_ > 0 && (force || iteration % save_every_ == 0)) {
     char name[64];
-    std::snprintf(name, sizeof name, "frame.%04d.png", iteration);
+    std::snprintf(name, sizeof name, "frame.%04ld.png", frame >= 0 ? frame : static_cast<long>(iteration));
     vpImageIo::write(I, (std::filesystem::path(frames_dir_) / name).string());
   }
   if (video_path_.empty() || video_failed_) return;

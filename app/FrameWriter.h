@@ -21,8 +21,10 @@ class FrameWriter {
 
   /// Whether frame `iteration` is to be drawn at all (PNG or video).
   bool wants(int iteration, bool force = false) const;
-  /// Writes the annotated frame; `force` saves a PNG off the N-step (detections).
-  void write(int iteration, const vpImage<vpRGBa> &I, bool force = false);
+  /// Writes the annotated frame of log row `iteration` as frames/frame.<frame>.png
+  /// (`frame`: the file's number; -1: the iteration); `force` saves a PNG off
+  /// the N-step (losses, detections).
+  void write(int iteration, const vpImage<vpRGBa> &I, bool force = false, long frame = -1);
   /// Whether the video writer opened (after the first frame).
   bool videoOpen() const;
 

@@ -17,6 +17,7 @@
 #include "FrameWriter.h"
 #include "ImageGeometry.h"
 #include "ImageSource.h"
+#include "Overlay.h"
 #include "Progress.h"
 #include "RunLog.h"
 #include "RunOutcome.h"
@@ -92,15 +93,24 @@ void drawSeed(vpImage<vpRGBa> &I, const TrackerSeed &seed) {
     drawEllipse(I, seed.ellipse_center, seed.n20, seed.n11, seed.n02, vpColor::yellow, 2);
 }
 
-/// Starts or restarts every tracker on I (no jump check: they may move the features).
-void startTrackers(ServoSession &session, const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds,
-                   bool first) {
-  if (first) {
-    session.initTrackers(I, seeds);
-    return;
+/// One event of the run, with both numberings: the file's (frame) and the log row's (iteration).
+nlohmann::json event(long frame, int iteration) { return {{"frame", frame}, {"iteration", iteration}}; }
+
+/// What points detection at the primitive: the task's near points and region
+/// at the start; after a loss the motion filter's prediction and its gate.
+DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, bool after_loss) {
+  DetectionHint hint;
+  hint.cam = task.camera.pinhole();
+  if (const auto &init = initOf(task.scene[p])) {
+    for (const auto &q : init->near) hint.near.push_back(pixel(q));
+    hint.roi = init->roi;
   }
-  for (size_t k = 0; k < seeds.size(); ++k) session.reinitTracker(k, I, seeds[k]);
-  session.updateFeatures();
+  if (after_loss) {
+    hint.predicted = session.predicted(p);
+    // The gate widens with the prediction's uncertainty, which grows every frame without a measurement.
+    hint.gate_px = task.tracker.redetect_gate_px + 3 * session.predictionSigmaPx(p);
+  }
+  return hint;
 }
 
 }  // namespace
@@ -122,7 +132,7 @@ int runRecorded(const RunOptions &options) {
   std::optional<Undistortion> undistortion;
   if (task.camera.distorted) undistortion.emplace(task.camera.cam, task.camera.width, task.camera.height);
   nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
-  std::vector<int> reinitialised;
+  nlohmann::json reinitialised = nlohmann::json::array();
   Progress progress("run", source.count(), options.quiet);
 
   auto summary = [&](const std::string &failure) {
@@ -131,7 +141,10 @@ int runRecorded(const RunOptions &options) {
     j["frames"] = {{"first", source.first()}, {"last", source.last()}, {"step", options.step}, {"read", frames_read}};
     j["losses"] = losses;
     j["reinitialised_frames"] = reinitialised;
-    j["missing_frames"] = source.skipped();
+    nlohmann::json missing = nlohmann::json::array();
+    for (long f : source.skipped()) missing.push_back({{"frame", f}, {"iteration", nullptr}});
+    j["missing_frames"] = missing;
+    j["tracker_restarts"] = session.trackerRestarts();
     j["detected"] = detected;
     j["timing_us"] = {{"read", read_times.summary()}, {"track", track_times.summary()},
                       {"control", control_times.summary()}};
@@ -139,7 +152,7 @@ int runRecorded(const RunOptions &options) {
   };
 
   bool initialised = false;  // the trackers have started once (else this frame starts them)
-  bool redetect = false;     // this frame restarts them from automatic detection, once
+  int lost_frames = 0;       // frames since the loss, without re-detection (0: tracking)
   try {
     vpImage<unsigned char> I;
     while (true) {
@@ -154,12 +167,15 @@ int runRecorded(const RunOptions &options) {
                               std::to_string(task.camera.height));
       if (undistortion) undistortion->apply(I);  // the trackers work in the pinhole model
       const int k = source.position();
+      const long frame = source.frameIndex();
 
       LogRow row;
       row.iteration = k;
       row.t = k * task.control.dt;
       vpColVector v(6, 0.0);
       std::vector<TrackerSeed> seeds;  // of this frame's detection or initialisation, for drawing
+      const auto predictions = predictionsOf(session);  // where this frame's primitives are expected
+      const bool redetect = initialised && lost_frames > 0;
       start = Clock::now();
       try {
         if (!initialised || redetect) {
@@ -168,39 +184,48 @@ int runRecorded(const RunOptions &options) {
             const auto &init = initOf(task.scene[p]);
             nlohmann::json record;
             std::string description;
-            if (!initialised && !redetect && init && !init->automatic()) {
+            if (!initialised && init && !init->automatic()) {
               seeds.push_back(seedFromPoints(task, p, *init, I.getWidth(), I.getHeight()));
               record = pointsRecord(task.scene[p], *init);
               description = "from the task's init points";
             } else {
               try {
-                seeds.push_back(detector.detect(task.scene[p], description, record));
+                seeds.push_back(detector.detect(task.scene[p], description, record, hintFor(task, p, session, redetect)));
               } catch (const DetectionFailed &e) {
                 throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task.scene[p]) +
-                                   ": automatic detection failed: " + e.what());
+                                   (redetect ? ": re-detection failed: " : ": automatic detection failed: ") + e.what());
               }
             }
             record["primitive"] = p;
             record["iteration"] = k;
-            record["frame"] = source.frameIndex();
+            record["frame"] = frame;
             detected.push_back(record);
             if (!options.quiet)
-              std::cerr << "primservo: frame " << source.frameIndex() << ": " << sceneKey(p) << " "
+              std::cerr << "primservo: frame " << frame << " (iteration " << k << "): " << sceneKey(p) << " "
                         << primitiveTypeName(task.scene[p]) << (redetect ? " re-detected: " : " initialised: ")
                         << description << "\n";
           }
-          startTrackers(session, I, seeds, !initialised);
-          if (redetect) reinitialised.push_back(k);
+          if (!initialised) {
+            session.initTrackers(I, seeds);
+          } else {
+            for (size_t p = 0; p < seeds.size(); ++p) session.reinitTracker(p, I, seeds[p]);
+            session.updateFeatures();
+            reinitialised.push_back(event(frame, k));
+          }
           initialised = true;
-          redetect = false;
+          lost_frames = 0;
         } else {
           session.track(I);
         }
         track_times.add(microsecondsSince(start));
       } catch (const TrackingLost &lost) {
-        // Zero velocity, the row marked untracked; one automatic re-detection
-        // in the next frame, or stop (exit 3).
-        losses.push_back({{"iteration", k}, {"frame", source.frameIndex()}, {"reason", lost.what()}});
+        // Zero velocity and the row marked untracked; the next frames try to
+        // re-detect the primitive where its motion says it is, within the
+        // budget, then stop (exit 3).
+        const bool first_loss = lost_frames == 0;
+        nlohmann::json loss = event(frame, k);
+        loss["reason"] = lost.what();
+        if (first_loss || !initialised) losses.push_back(loss);
         row.tracked = false;
         row.s = session.s();
         row.s_d = session.s_d();
@@ -208,20 +233,27 @@ int runRecorded(const RunOptions &options) {
         log.write(row);
         outcome.untracked(k);
         session.applied(k, v);
-        if (frames.wants(k)) {
+        session.coast();
+        if (frames.wants(k, true)) {
           vpImage<vpRGBa> annotated;
           vpImageConvert::convert(I, annotated);
           for (const auto &seed : seeds) drawSeed(annotated, seed);
-          frames.write(k, annotated);
+          drawOverlay(annotated, session, task.camera.pinhole(), predictions,
+                      {frame, k, NAN, false, std::string("lost: ") + lost.what()}, false);
+          frames.write(k, annotated, first_loss, frame);
         }
-        if (redetect) {  // this frame was the one re-detection: give up
-          outcome.lost(k, lost.what());
+        ++lost_frames;
+        if (!initialised && !options.quiet)
+          std::cerr << "primservo: frame " << frame << " (iteration " << k << "): " << lost.what()
+                    << "; detecting again in the next frame\n";
+        if (lost_frames > task.tracker.redetect_frames) {  // the first initialisation too has this budget
+          outcome.lost(k, losses.back().value("reason", std::string()) + " (not re-detected within " +
+                              std::to_string(task.tracker.redetect_frames) + " frames)");
           break;
         }
-        redetect = true;  // after a loss, or a first initialisation that failed
-        if (!options.quiet)
-          std::cerr << "primservo: frame " << source.frameIndex() << ": tracking lost (" << lost.what()
-                    << "); re-detecting in the next frame\n";
+        if (first_loss && initialised && !options.quiet)
+          std::cerr << "primservo: frame " << frame << " (iteration " << k << "): tracking lost (" << lost.what()
+                    << "); re-detecting near the prediction for up to " << task.tracker.redetect_frames << " frames\n";
         continue;
       }
 
@@ -241,13 +273,17 @@ int runRecorded(const RunOptions &options) {
         vpImage<vpRGBa> annotated;
         vpImageConvert::convert(I, annotated);
         for (const auto &seed : seeds) drawSeed(annotated, seed);
-        session.draw(annotated);
-        frames.write(k, annotated, detection_frame);
+        drawOverlay(annotated, session, task.camera.pinhole(), predictions,
+                    {frame, k, row.err_norm, true, detection_frame ? (reinitialised.empty() || reinitialised.back()["iteration"] != k ? "initialised" : "re-detected") : ""});
+        frames.write(k, annotated, detection_frame, frame);
       }
       progress.update(k, row.err_norm, session.phase(k));
     }
-    if (redetect && !outcome.lost_at)  // the sequence ended before re-detection could be tried
-      outcome.lost(outcome.iterations_done - 1, losses.back().value("reason", std::string()));
+    if (lost_frames > 0 && !outcome.lost_at) {  // the sequence ended before tracking came back
+      const std::string reason = losses.empty() ? std::string("no frame") : losses.back().value("reason", std::string());
+      outcome.lost(outcome.iterations_done - 1, reason + " (the sequence ended before re-detection)");
+    }
+    if (!initialised && !outcome.lost_at) outcome.lost(outcome.iterations_done - 1, "never initialised");
   } catch (const std::exception &error) {
     progress.finish();
     summary(std::string("stopped by an error: ") + error.what());

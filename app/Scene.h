@@ -15,8 +15,12 @@ using PixelPoint = std::array<double, 2>;  // (u, v) in pixels
 
 /// How a primitive known only in the image is found in the first frame (`run`).
 /// Empty points means automatic detection.
+/// How a tracker starts in `run`: from points on the primitive, or detected
+/// automatically, optionally near some pixels or inside a region of interest.
 struct ImageInit {
   std::vector<PixelPoint> points;
+  std::vector<PixelPoint> near;              ///< auto: the primitive passes near these pixels
+  std::optional<std::array<double, 4>> roi;  ///< auto: u0, v0, u1, v1 — the primitive's centre is inside
   bool automatic() const { return points.empty(); }
 };
 

@@ -8,15 +8,6 @@
 #include "DesiredFeatures.h"
 
 namespace primservo {
-namespace {
-
-/// The feature's name without the "k:" primitive prefix.
-std::string baseName(const std::string &name) {
-  const auto colon = name.find(':');
-  return colon == std::string::npos ? name : name.substr(colon + 1);
-}
-
-}  // namespace
 
 ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatureStack(task.scene)) {
   names_ = features_.names();
@@ -43,6 +34,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
                       std::string(error.what()) + " (virtual linkage: " + linkage_.name + ")");
   }
   if (task.control.target_motion) estimator_.emplace(*task.control.target_motion);
+  setMotionKnown(false);
   for (const auto &primitive : task.scene) {
     try {
       trackers_.push_back(makeTracker(primitive, task.tracker, task.camera.pinhole()));
@@ -52,8 +44,16 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
   }
 }
 
+void ServoSession::setMotionKnown(bool known) {
+  motion_known_ = known;
+  motion_.assign(task_.scene.size(), PrimitiveMotion(task_.tracker, task_.camera.pinhole(), task_.control.dt, known));
+  measured_.assign(task_.scene.size(), ImageMeasurement{});
+  restart_motion_.assign(task_.scene.size(), true);
+}
+
 void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds) {
   for (size_t k = 0; k < trackers_.size(); ++k) reinitTracker(k, I, seeds.at(k));
+  restart_motion_.assign(trackers_.size(), true);
   updateFeatures();
 }
 
@@ -64,53 +64,48 @@ void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> 
 }
 
 void ServoSession::restarted() {
-  // A (re)initialisation may move the features as far as it likes: no jump
-  // check on the next update, and the target-motion estimate starts again.
-  fresh_ = true;
-  predicted_.clear();
+  // The target-motion estimate starts again after a (re)initialisation.
   if (estimator_) estimator_->reset();
 }
 
 void ServoSession::track(const vpImage<unsigned char> &I) {
-  for (auto &tracker : trackers_) tracker->track(I);
+  for (size_t k = 0; k < trackers_.size(); ++k) {
+    trackers_[k]->track(I, motion_[k].guide());
+    // A measurement far from the prediction is another edge, not fast motion.
+    motion_[k].gate(trackers_[k]->measurement(), trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker");
+  }
   updateFeatures();
 }
 
+void ServoSession::coast() {
+  for (auto &m : motion_) m.coast();
+}
+
 void ServoSession::updateFeatures() {
-  // Against the motion the applied velocity predicts (simulate), else against the previous frame.
-  const std::vector<double> previous = motion_known_ && !predicted_.empty() ? predicted_ : features_.current();
   try {
-    for (size_t k = 0; k < trackers_.size(); ++k) features_.blocks[k]->setCurrentFromImage(trackers_[k]->measurement());
+    for (size_t k = 0; k < trackers_.size(); ++k) {
+      const ImageMeasurement m = trackers_[k]->measurement();
+      features_.blocks[k]->setCurrentFromImage(m);
+      if (restart_motion_[k]) {
+        motion_[k].restart(m);
+        measured_[k] = m;
+        restart_motion_[k] = false;
+      } else {
+        measured_[k] = motion_[k].update(m);
+      }
+    }
+  } catch (const TrackingLost &) {
+    throw;
   } catch (const std::exception &error) {
     // A degenerate measurement (coincident limbs, a flat ellipse) is a loss, not a crash.
     throw TrackingLost(std::string("the tracked image is degenerate: ") + error.what());
   }
-  if (!fresh_) checkJump(previous, features_.current());
-  fresh_ = false;
 }
 
-void ServoSession::checkJump(const std::vector<double> &previous, const std::vector<double> &now) const {
-  const auto &names = names_;
-  const double px = task_.camera.cam.get_px();
-  for (size_t i = 0; i < now.size(); ++i) {
-    const std::string name = baseName(names[i]);
-    const double change = std::fabs(now[i] - previous[i]);
-    double limit;
-    if (name.rfind("theta", 0) == 0) {
-      limit = vpMath::rad(task_.tracker.max_jump_deg);
-    } else if (name == "mu" || name.rfind("n", 0) == 0) {
-      // moments: relative; n11 (0 for a circle) at the scale of n20 and n02 beside it
-      limit = 0.5 * (name == "n11" ? std::sqrt(std::fabs(previous[i - 1] * previous[i + 1])) : std::fabs(previous[i]));
-    } else {
-      limit = task_.tracker.max_jump_px / px;  // rho, x, y, xc, yc: normalised units
-    }
-    if (change > limit && std::isfinite(previous[i])) {
-      char text[160];
-      std::snprintf(text, sizeof text, "feature %s jumped by %.4g (limit %.4g) with no motion to explain it",
-                    names[i].c_str(), change, limit);
-      throw TrackingLost(text);
-    }
-  }
+unsigned ServoSession::trackerRestarts() const {
+  unsigned n = 0;
+  for (const auto &t : trackers_) n += t->restarts();
+  return n;
 }
 
 vpColVector ServoSession::control(int iteration) {
@@ -132,10 +127,21 @@ void ServoSession::applied(int iteration, const vpColVector &v) {
   // the target's, as far as the estimator can tell.
   if (estimator_) camera_rate_ = motion_known_ ? function_.e1RateFromCamera(v) : vpColVector(function_.e1().getRows(), 0.0);
   if (!motion_known_) return;
-  // First-order prediction of the next features: s + L T_c dt (eq. 3).
-  const vpColVector s_dot = function_.L() * v;
-  predicted_ = features_.current();
-  for (size_t i = 0; i < predicted_.size(); ++i) predicted_[i] += s_dot[i] * task_.control.dt;
+  // The image motion the camera's velocity causes in the next frame, L T_c dt (eq. 3),
+  // at the current features with the depth from the image.
+  for (size_t k = 0; k < trackers_.size(); ++k) {
+    try {
+      std::vector<double> change = features_.blocks[k]->measurementRate(trackers_[k]->measurement(), v);
+      const ImageMeasurement aligned = alignToReference(trackers_[k]->measurement(), measured_[k]);
+      // measurementRate() speaks of the trackers' representation: follow any flip to the filter's.
+      for (size_t l = 0; l < aligned.lines.size() && 2 * l < change.size(); ++l)
+        if (aligned.lines[l].rho != trackers_[k]->measurement().lines[l].rho) change[2 * l] = -change[2 * l];
+      for (auto &c : change) c *= task_.control.dt;
+      motion_[k].addKnownChange(change);
+    } catch (const std::exception &) {
+      // No depth for this primitive now (degenerate image): its filter predicts alone.
+    }
+  }
 }
 
 double ServoSession::errorNorm() const {
@@ -144,7 +150,8 @@ double ServoSession::errorNorm() const {
 }
 
 void ServoSession::draw(vpImage<vpRGBa> &I) const {
-  for (const auto &tracker : trackers_) tracker->draw(I);
+  // Orange stands out on light and dark grey alike.
+  for (const auto &tracker : trackers_) tracker->draw(I, vpColor::orange);
 }
 
 }  // namespace primservo

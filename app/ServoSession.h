@@ -12,6 +12,7 @@
 #include <visp3/core/vpRGBa.h>
 
 #include "FeatureBlocks.h"
+#include "PrimitiveMotion.h"
 #include "Task.h"
 #include "Tracking.h"
 #include "visp_ext/Linkage.h"
@@ -29,24 +30,36 @@ class ServoSession {
   ServoSession(const ServoSession &) = delete;
   ServoSession &operator=(const ServoSession &) = delete;
 
-  /// Starts the trackers on the first image, one seed per primitive.
+  /// Starts the trackers on the first image, one seed per primitive; their
+  /// motion is unknown.
   void initTrackers(const vpImage<unsigned char> &I, const std::vector<TrackerSeed> &seeds);
-  /// Restarts the tracker of one primitive (re-detection after a loss).
+  /// Restarts the tracker of one primitive (re-detection after a loss); its
+  /// motion model goes on.
   void reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed);
-  /// Tracks every primitive into I and updates s. Throws TrackingLost.
+  /// Tracks every primitive into I, searching around its prediction, and
+  /// updates s. Throws TrackingLost (lost, or a measurement outside the gate).
   void track(const vpImage<unsigned char> &I);
-  /// Updates s from the trackers as they are now (after reinitTracker()). Throws
-  /// TrackingLost on a jump, except right after a (re)initialisation.
+  /// Updates s from the trackers as they are now (after reinitTracker()).
   void updateFeatures();
+  /// A frame without measurement (tracking lost): predictions go one frame on.
+  void coast();
+  /// The measurement expected in the next frame (nothing before the first one).
+  std::optional<ImageMeasurement> predicted(size_t primitive) const { return motion_.at(primitive).predicted(); }
+  /// Standard deviation of the primitive's predicted position, pixels.
+  double predictionSigmaPx(size_t primitive) const { return motion_.at(primitive).positionSigmaPx(); }
+  size_t primitiveCount() const { return trackers_.size(); }
+  /// Restarts of the trackers from their own refined fit, over the run.
+  unsigned trackerRestarts() const;
 
   /// T_c at an iteration (eq. 12) with the secondary schedule's terms.
   vpColVector control(int iteration);
   /// Tells the schedule (and the jump check) the velocity applied over dt.
   void applied(int iteration, const vpColVector &v);
 
-  /// When the camera's motion is known (simulate) a jump is measured against
-  /// the motion it predicts, else against the previous features.
-  void setMotionKnown(bool known) { motion_known_ = known; }
+  /// When the camera's motion is known (simulate) it is fed to the motion
+  /// filters through the interaction matrix (eq. 3); else (run) they predict
+  /// from the image's recent motion alone. Call before initTrackers().
+  void setMotionKnown(bool known);
 
   const std::vector<std::string> &featureNames() const { return names_; }
   std::vector<double> s() const { return features_.current(); }
@@ -56,10 +69,10 @@ class ServoSession {
   std::vector<double> groundTruth(const vpHomogeneousMatrix &cMo) { return features_.fromGeometry(cMo); }
   const LinkageAnalysis &linkage() const { return linkage_; }
   std::string phase(int iteration) const { return schedule_.phase(iteration); }
+  /// Draws the tracked primitives, their sites and (dashed) their predictions.
   void draw(vpImage<vpRGBa> &I) const;
 
  private:
-  void checkJump(const std::vector<double> &previous, const std::vector<double> &now) const;
   void restarted();
 
   const Task &task_;
@@ -70,8 +83,9 @@ class ServoSession {
   LinkageAnalysis linkage_;
   std::vector<std::unique_ptr<PrimitiveTracker>> trackers_;
   bool motion_known_ = false;
-  bool fresh_ = true;  ///< trackers just (re)started: the next update is not a jump
-  std::vector<double> predicted_;  ///< s expected at the next image (simulate)
+  std::vector<PrimitiveMotion> motion_;       ///< one motion model per primitive
+  std::vector<ImageMeasurement> measured_;   ///< the trackers' last measurements, aligned to their predictions
+  std::vector<bool> restart_motion_;         ///< primitive whose motion starts again at the next update
   std::optional<TargetMotionEstimator> estimator_;
   vpColVector camera_rate_;  ///< W L⁺ L T_c of the velocity last applied
 };

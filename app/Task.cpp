@@ -1,5 +1,6 @@
 #include "Task.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +119,37 @@ std::optional<ImageInit> readInit(const Reader &r, size_t min_points, const std:
   if (init.IsScalar()) {
     if (init.as<std::string>() != "auto") r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
     return ImageInit{};
+  }
+  if (init.IsMap()) {
+    // init: {auto: true, near: [[u, v], ...], roi: [u0, v0, u1, v1]}
+    const Reader m = r.child("init");
+    m.onlyKeys({"auto", "near", "roi"});
+    if (!m.has("auto") || !m.node()["auto"].IsScalar() || m.node()["auto"].as<std::string>() != "true")
+      m.fail("auto", "expected 'auto: true' (give points as a list instead of a map)");
+    ImageInit result;
+    if (m.has("near")) {
+      try {
+        for (const auto &p : m.node()["near"].as<std::vector<std::vector<double>>>()) {
+          if (p.size() != 2 || !std::isfinite(p[0]) || !std::isfinite(p[1])) m.fail("near", "each point must be [u, v] in pixels");
+          result.near.push_back({p[0], p[1]});
+        }
+      } catch (const YAML::Exception &) {
+        m.fail("near", "expected a list of [u, v] pixel points");
+      }
+      if (result.near.empty()) m.fail("near", "expected at least one [u, v] pixel point");
+    }
+    if (m.has("roi")) {
+      std::vector<double> roi;
+      try {
+        roi = m.node()["roi"].as<std::vector<double>>();
+      } catch (const YAML::Exception &) {
+        m.fail("roi", "expected [u0, v0, u1, v1] in pixels");
+      }
+      if (roi.size() != 4 || !(roi[0] < roi[2]) || !(roi[1] < roi[3]))
+        m.fail("roi", "expected [u0, v0, u1, v1] in pixels with u0 < u1 and v0 < v1");
+      result.roi = std::array<double, 4>{roi[0], roi[1], roi[2], roi[3]};
+    }
+    return result;
   }
   ImageInit result;
   try {
@@ -311,8 +343,17 @@ std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string 
 TrackerSpec readTracker(const Reader &r) {
   TrackerSpec t;
   if (!r.node().IsDefined()) return t;
-  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px", "max_jump_deg"});
+  r.onlyKeys({"range", "max_range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px",
+              "max_jump_deg", "gate_sigma", "min_site_fraction", "max_residual_px", "redetect_frames", "redetect_gate_px"});
   t.range = r.positiveInt("range", t.range, 100);
+  t.max_range = r.positiveInt("max_range", std::max(t.max_range, t.range), 200);
+  if (t.max_range < t.range) r.fail("max_range", "must be at least tracker.range (" + std::to_string(t.range) + ")");
+  t.gate_sigma = r.positive("gate_sigma", t.gate_sigma);
+  t.min_site_fraction = r.positive("min_site_fraction", t.min_site_fraction);
+  if (t.min_site_fraction > 1) r.fail("min_site_fraction", "must be in (0, 1]");
+  t.max_residual_px = r.positive("max_residual_px", t.max_residual_px);
+  t.redetect_frames = r.positiveInt("redetect_frames", t.redetect_frames, 10000);
+  t.redetect_gate_px = r.positive("redetect_gate_px", t.redetect_gate_px);
   t.threshold = r.positive("threshold", t.threshold);
   t.sample_step = r.positiveInt("sample_step", t.sample_step, 1000);
   t.mask_size = r.positiveInt("mask_size", t.mask_size, 31);

@@ -65,14 +65,22 @@ struct TargetMotion {
   vpHomogeneousMatrix wMo(double t) const;
 };
 
+/// The defaults are for a hand-held 25–30 Hz camera: up to 25 px of image
+/// motion a frame once the motion filter has seen two frames (README, "Tracking").
 struct TrackerSpec {
-  int range = 10;              ///< search range along the normal, pixels
+  int range = 10;              ///< least search range along the normal, pixels (it widens with the prediction's uncertainty)
+  int max_range = 40;          ///< widest search, pixels (a failed search is retried once at up to this)
   double threshold = 15000;    ///< likelihood threshold of a site
   int sample_step = 5;         ///< pixels between sites (lines); ellipses: degrees
   int mask_size = 5;           ///< convolution mask size
   int ellipse_sample_step = 6; ///< degrees between ellipse sites (3.5.0: an angle)
-  double max_jump_px = 10;     ///< a feature moving more than this (pixels) in one frame, unexplained, is a loss
-  double max_jump_deg = 5;     ///< the same for line angles
+  double max_jump_px = 10;     ///< floor of the innovation gate, pixels: a measurement within this of the prediction is never refused
+  double max_jump_deg = 5;     ///< the same for line angles, degrees
+  double gate_sigma = 4;       ///< innovation gate: refused beyond this many standard deviations of the prediction
+  double min_site_fraction = 0.3;  ///< of the sites the visible extent should hold: fewer is a loss
+  double max_residual_px = 1.5;    ///< median distance of the refined sites to the fit beyond which it is a loss
+  int redetect_frames = 10;        ///< run: frames to try re-detection near the prediction after a loss before exit 3
+  double redetect_gate_px = 40;    ///< run: a re-detected primitive farther than this from the prediction is refused
 };
 
 struct RenderSpec {

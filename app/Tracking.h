@@ -4,12 +4,16 @@
 // vpMeEllipse (sphere, ellipse). They give the image measurement in
 // normalised coordinates and report a loss as TrackingLost.
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpColor.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpRGBa.h>
@@ -35,23 +39,44 @@ struct TrackerSeed {
   /// Whether the lines come in the primitive's own order (from its geometry);
   /// otherwise the features are matched to the desired lines once at the start.
   bool ordered = false;
+  /// Whether it is exact (from the geometry): the first search then stays
+  /// within a pixel of it; otherwise it spans the search range.
+  bool exact = false;
 };
 
 /// Seed lines along the four edges of a quadrilateral given by its corners
 /// (pixels, in order around it), each shrunk away from the corners.
 TrackerSeed seedFromCorners(const std::array<vpImagePoint, 4> &corners);
 
+/// Where to look in the next image: the primitive's predicted measurement
+/// (from its motion filter) and how far around it to search.
+struct TrackGuide {
+  std::optional<ImageMeasurement> predicted;  ///< nothing: where it was in the last image
+  unsigned range = 10;                        ///< moving-edge search range, pixels
+  unsigned retry_range = 20;                  ///< a failed search is tried once more this wide
+};
+
 class PrimitiveTracker {
  public:
   virtual ~PrimitiveTracker() = default;
   /// Initialises on the first image. Throws TrackingLost if nothing is found.
   virtual void init(const vpImage<unsigned char> &I, const TrackerSeed &seed) = 0;
-  /// Tracks into the next image. Throws TrackingLost with the reason.
-  virtual void track(const vpImage<unsigned char> &I) = 0;
+  /// Tracks into the next image: the moving edges are first placed at the
+  /// prediction when it is away from where they were, a failed search is
+  /// retried once wider, and the result is judged on its fit (sites for the
+  /// visible extent, residual). Throws TrackingLost with the reason.
+  virtual void track(const vpImage<unsigned char> &I, const TrackGuide &guide) = 0;
   virtual ImageMeasurement measurement() const = 0;
-  /// Draws the tracked primitive and its moving-edge sites.
-  virtual void draw(vpImage<vpRGBa> &I) const = 0;
+  /// Draws the tracked primitive (2 px, `color`) and its moving-edge sites.
+  virtual void draw(vpImage<vpRGBa> &I, const vpColor &color) const = 0;
+  /// How often the tracker was restarted from its own refined fit (ViSP's stray).
+  virtual unsigned restarts() const { return 0; }
 };
+
+/// The line x cos θ + y sin θ = ρ (normalised) as the segment between the
+/// orthogonal projections of a and b on it, in pixels.
+std::array<vpImagePoint, 2> projectOnLine(const vpCameraParameters &cam, const ImageLine &line, const vpImagePoint &a,
+                                          const vpImagePoint &b);
 
 /// The trackers for a primitive, with the task's settings and camera.
 std::unique_ptr<PrimitiveTracker> makeTracker(const Primitive &primitive, const TrackerSpec &settings,

@@ -81,7 +81,10 @@ TEST(RunBadInput, MissingFrameSkippedOnRequestWithAWarning) {
   const Csv log = readCsv(f.dir / "out/log.csv");
   ASSERT_EQ(log.rows.size(), 9u);
   EXPECT_EQ(log.at(5, "iter"), 6);  // the row keeps the frame's place in time
-  EXPECT_EQ(readJson(f.dir / "out/summary.json")["missing_frames"], nlohmann::json::array({5}));
+  const auto missing = readJson(f.dir / "out/summary.json")["missing_frames"];
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_EQ(missing[0]["frame"], 5);  // the file's number; a missing frame has no log row
+  EXPECT_TRUE(missing[0]["iteration"].is_null());
 }
 
 TEST(RunBadInput, TruncatedImage) {

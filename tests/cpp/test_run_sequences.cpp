@@ -226,7 +226,10 @@ TEST(RunLosses, ReDetectionAfterALossRecovers) {
   for (const char *v : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) EXPECT_EQ(log.at(8, v), 0) << v;
   EXPECT_EQ(log.at(9, "tracked"), 1);
   const auto summary = readJson(dir / "out/summary.json");
-  EXPECT_EQ(summary["reinitialised_frames"], nlohmann::json::array({9}));
+  ASSERT_EQ(summary["reinitialised_frames"].size(), 1u);
+  EXPECT_EQ(summary["reinitialised_frames"][0]["frame"], 9);
+  EXPECT_EQ(summary["reinitialised_frames"][0]["iteration"], 9);
+  EXPECT_EQ(summary["losses"][0]["frame"], 8);
   EXPECT_EQ(summary["losses"].size(), 1u);
   EXPECT_FALSE(summary["tracking_lost"].get<bool>());
   EXPECT_EQ(summary["detected"].size(), 2u);  // the first frame and the re-detection
@@ -244,13 +247,32 @@ TEST(RunLosses, UnrecoveredLossExits3WithTheLogUpToIt) {
   const int status = runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
   EXPECT_EQ(status, kExitTrackingLost);
   const Csv log = readCsv(dir / "out/log.csv");
-  ASSERT_EQ(log.rows.size(), 8u);  // 0..5 tracked, 6 lost, 7 the failed re-detection
-  EXPECT_EQ(log.at(6, "tracked"), 0);
-  EXPECT_EQ(log.at(7, "tracked"), 0);
+  ASSERT_EQ(log.rows.size(), 15u);  // 0..5 tracked, 6..14 lost: the sequence ends within the re-detection budget
+  for (size_t k = 6; k < 15; ++k) EXPECT_EQ(log.at(k, "tracked"), 0) << k;
   const auto summary = readJson(dir / "out/summary.json");
   EXPECT_TRUE(summary["tracking_lost"].get<bool>());
-  EXPECT_EQ(summary["lost_at"], 7);
-  EXPECT_NE(summary["reason"].get<std::string>().find("automatic detection failed"), std::string::npos);
+  EXPECT_EQ(summary["lost_at"], 14);
+  EXPECT_NE(summary["reason"].get<std::string>().find("the sequence ended before re-detection"), std::string::npos)
+      << summary["reason"];
+  EXPECT_EQ(summary["losses"].size(), 1u);  // one loss, however many frames it lasted
+}
+
+TEST(RunLosses, ReDetectionStopsAfterItsBudget) {
+  TempDir dir;
+  std::string yaml = cylinderTask("auto");
+  yaml.replace(yaml.find("mask_size: 5}"), 13, "mask_size: 5, redetect_frames: 2}");
+  const std::string task = writeFile(dir / "task.yaml", yaml);
+  const FrameEdit vanish = [](int k, vpImage<unsigned char> &I) {
+    if (k >= 6) I = 60;
+  };
+  renderSequence(task, cylinderTrajectory(15), dir / "seq", {}, vanish);
+  EXPECT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitTrackingLost);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 9u);  // 0..5 tracked, 6 lost, 7 and 8 the two failed re-detections
+  const auto summary = readJson(dir / "out/summary.json");
+  EXPECT_EQ(summary["lost_at"], 8);
+  EXPECT_NE(summary["reason"].get<std::string>().find("not re-detected within 2 frames"), std::string::npos)
+      << summary["reason"];
 }
 
 TEST(RunLosses, NothingToDetectInTheFirstFramesExits3) {
@@ -258,7 +280,7 @@ TEST(RunLosses, NothingToDetectInTheFirstFramesExits3) {
   const std::string task = writeFile(dir / "task.yaml", sphereTask("auto"));
   renderSequence(task, sphereTrajectory(5), dir / "seq", {}, [](int, vpImage<unsigned char> &I) { I = 60; });
   EXPECT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitTrackingLost);
-  EXPECT_EQ(readCsv(dir / "out/log.csv").rows.size(), 2u);
+  EXPECT_EQ(readCsv(dir / "out/log.csv").rows.size(), 5u);  // detection tried on every frame, within the budget
 }
 
 // --- outputs -------------------------------------------------------------------------
@@ -278,12 +300,14 @@ TEST(RunOutputs, SavedFramesVideoAndFrameRange) {
   ASSERT_EQ(log.rows.size(), 6u);  // 104, 106, ..., 114
   EXPECT_EQ(log.at(5, "iter"), 5);
   EXPECT_NEAR(log.at(5, "t"), 0.2, 1e-12);
-  for (int k : {0, 3}) {
+  // Rows 0 and 3 (every 3rd) are frames 104 and 110: saved frames carry the file's number.
+  for (int frame : {104, 110}) {
     char name[64];
-    std::snprintf(name, sizeof name, "out/frames/frame.%04d.png", k);
+    std::snprintf(name, sizeof name, "out/frames/frame.%04d.png", frame);
     EXPECT_TRUE(fs::exists(dir / name)) << name;
   }
-  EXPECT_FALSE(fs::exists(dir / "out/frames/frame.0001.png"));
+  EXPECT_FALSE(fs::exists(dir / "out/frames/frame.0106.png"));
+  EXPECT_FALSE(fs::exists(dir / "out/frames/frame.0000.png"));
   ASSERT_TRUE(fs::exists(dir / "out/run.avi"));
   EXPECT_GT(fs::file_size(dir / "out/run.avi"), 1000u);
   const auto summary = readJson(dir / "out/summary.json");

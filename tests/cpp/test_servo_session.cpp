@@ -1,5 +1,6 @@
-// The loop's state: a jump of the features that no motion explains is a
-// tracking loss, and a (re)initialisation is not a jump.
+// The loop's state: each primitive's motion is predicted, a measurement far
+// from the prediction is refused (a jump no motion explains), fast predicted
+// motion is tracked, and a (re)initialisation is not a jump.
 #include <gtest/gtest.h>
 
 #include "Renderer.h"
@@ -27,29 +28,41 @@ vpImage<unsigned char> render(const Task &task, const vpHomogeneousMatrix &cMo) 
 
 }  // namespace
 
-TEST(ServoSession, AnUnexplainedJumpIsATrackingLoss) {
+TEST(ServoSession, AJumpAwayFromThePredictionIsRefused) {
+  // The sphere moves 4 px a frame to the right; the filter learns it. Then it
+  // is 40 px back to the left: no motion explains that (another object).
   const Task task = sphereTask(3.0);
   ServoSession session(task);
-  session.setMotionKnown(false);  // open loop: compared with the previous frame
-  const vpHomogeneousMatrix before(0, 0, 0.5, 0, 0, 0), after(0.0035, 0, 0.5, 0, 0, 0);  // 5.6 px to the right
-  const vpImage<unsigned char> I0 = render(task, before), I1 = render(task, after);
-  session.initTrackers(I0, {seedFromGeometry(task.scene[0], before, task.camera.cam, 640, 480)});
+  session.setMotionKnown(false);  // open loop: predicted from the image's own motion
+  auto at = [](double x) { return vpHomogeneousMatrix(x, 0, 0.5, 0, 0, 0); };
+  const double px_to_m = 0.5 / 800;
+  session.initTrackers(render(task, at(0)), {seedFromGeometry(task.scene[0], at(0), task.camera.cam, 640, 480)});
+  for (int k = 1; k <= 8; ++k) ASSERT_NO_THROW(session.track(render(task, at(4 * k * px_to_m)))) << "frame " << k;
+  EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, 36, 1.0);  // the next frame expected 4 px further
   try {
-    session.track(I1);
-    FAIL() << "a 5.6 px jump with max_jump_px 3 must be a loss";
+    session.track(render(task, at(-8 * px_to_m)));
+    FAIL() << "a 40 px jump against the predicted motion must be refused";
   } catch (const TrackingLost &lost) {
-    EXPECT_NE(std::string(lost.what()).find("jumped"), std::string::npos) << lost.what();
+    EXPECT_NE(std::string(lost.what()).find("from its prediction"), std::string::npos) << lost.what();
   }
 }
 
-TEST(ServoSession, TheSameMotionUnderTheLimitIsTracked) {
+TEST(ServoSession, FastSteadyMotionIsTrackedWithTheDefaultRange) {
+  // 20 px a frame, twice the configured search range: the prediction puts the
+  // moving edges where the sphere will be, and no frame is lost.
   const Task task = sphereTask(10.0);
   ServoSession session(task);
   session.setMotionKnown(false);
-  const vpHomogeneousMatrix before(0, 0, 0.5, 0, 0, 0), after(0.0035, 0, 0.5, 0, 0, 0);
-  session.initTrackers(render(task, before), {seedFromGeometry(task.scene[0], before, task.camera.cam, 640, 480)});
-  EXPECT_NO_THROW(session.track(render(task, after)));
-  EXPECT_NEAR(session.s()[0], 0.0035 / 0.5, 0.3 / 800);  // the sphere centre moved to x = 7e-3
+  auto at = [](double x) { return vpHomogeneousMatrix(x, 0, 0.5, 0, 0, 0); };
+  const double px_to_m = 0.5 / 800;
+  session.initTrackers(render(task, at(-150 * px_to_m)),
+                       {seedFromGeometry(task.scene[0], at(-150 * px_to_m), task.camera.cam, 640, 480)});
+  for (int k = 1; k <= 14; ++k) {
+    const double x = (-150 + 20 * k) * px_to_m;
+    ASSERT_NO_THROW(session.track(render(task, at(x)))) << "frame " << k;
+    EXPECT_NEAR(session.s()[0], session.groundTruth(at(x))[0], 0.3 / 800) << "frame " << k;
+  }
+  EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, 130 + 20, 3.0);  // the next frame, 20 px on
 }
 
 TEST(ServoSession, ReinitialisationIsNotAJump) {

@@ -1,0 +1,267 @@
+// An ellipse (a sphere's image, or an ellipse known only in the image) with
+// ViSP's vpMeEllipse. Each frame the ellipse is moved to its prediction first
+// when that is away from it; an ellipse partly out of the image is tracked as
+// the arc that is in view (vpMeEllipse's arc mode), so that the sites it
+// expects are those of the visible arc. The sites are refined to sub-pixel and
+// the ellipse fitted again; the fit is judged on the sites found for the arc
+// in view and on its residual.
+
+#include <cmath>
+
+#include <visp3/me/vpMeEllipse.h>
+
+#include "ImageGeometry.h"
+#include "SubpixelEdges.h"
+#include "TrackerParts.h"
+
+namespace primservo {
+namespace {
+
+constexpr double kRestartCentrePx = 1.0;       // restart ViSP's tracker beyond this gap to the refined centre
+constexpr double kRestartSizeFraction = 0.02;  // or this relative gap in n20 + n02
+constexpr double kResampleFraction = 0.8;      // full ellipse: resample when fewer sites than this fraction are left
+constexpr double kMinVisibleFraction = 0.34;   // of the contour in view (vpMeEllipse needs a third of its sites, over 120°)
+constexpr int kArcSamples = 360;
+
+/// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
+struct PixelEllipse {
+  double u = 0, v = 0, n20 = 0, n11 = 0, n02 = 0;
+  double a = 0, b = 0, ce = 1, se = 0;  ///< semi-axes and the major axis direction
+
+  vpImagePoint at(double t) const {
+    // The parametrisation vpMeEllipse uses for its arcs: angle t from the major axis.
+    const double x = a * std::cos(t), y = b * std::sin(t);
+    vpImagePoint p;
+    p.set_uv(u + ce * x - se * y, v + se * x + ce * y);
+    return p;
+  }
+};
+
+PixelEllipse toPixels(const vpCameraParameters &cam, const ImageEllipse &e) {
+  const double px = cam.get_px(), py = cam.get_py();
+  PixelEllipse p;
+  p.u = cam.get_u0() + px * e.xc;
+  p.v = cam.get_v0() + py * e.yc;
+  p.n20 = e.n20 * px * px;
+  p.n11 = e.n11 * px * py;
+  p.n02 = e.n02 * py * py;
+  // Eigen-decomposition of the moment matrix: n_ij = μ_ij / area, semi-axis = 2 sqrt(eigenvalue).
+  const double half_gap = std::sqrt(std::pow((p.n20 - p.n02) / 2, 2) + p.n11 * p.n11), mean = (p.n20 + p.n02) / 2;
+  const double angle = 0.5 * std::atan2(2 * p.n11, p.n20 - p.n02);
+  p.a = 2 * std::sqrt(std::max(0.0, mean + half_gap));
+  p.b = 2 * std::sqrt(std::max(0.0, mean - half_gap));
+  p.ce = std::cos(angle);
+  p.se = std::sin(angle);
+  return p;
+}
+
+/// The longest run of the contour inside the image (less the margin), as
+/// the angles [t1, t2] (t2 > t1) of its ends, and the fraction in view.
+struct VisibleArc {
+  double t1 = 0, t2 = 2 * M_PI, fraction = 1;
+  bool whole() const { return fraction >= 1; }
+};
+
+VisibleArc visibleArc(const PixelEllipse &e, unsigned width, unsigned height) {
+  std::vector<bool> inside(kArcSamples);
+  int count = 0;
+  for (int i = 0; i < kArcSamples; ++i) {
+    const vpImagePoint p = e.at(2 * M_PI * i / kArcSamples);
+    inside[i] = p.get_u() >= kBorderMargin && p.get_v() >= kBorderMargin && p.get_u() <= width - 1 - kBorderMargin &&
+                p.get_v() <= height - 1 - kBorderMargin;
+    count += inside[i];
+  }
+  VisibleArc arc;
+  if (count == kArcSamples) return arc;
+  // Longest circular run of inside samples.
+  int best_start = 0, best_length = 0;
+  for (int start = 0; start < kArcSamples; ++start) {
+    if (!inside[start] || inside[(start + kArcSamples - 1) % kArcSamples]) continue;
+    int length = 0;
+    while (length < kArcSamples && inside[(start + length) % kArcSamples]) ++length;
+    if (length > best_length) best_length = length, best_start = start;
+  }
+  arc.fraction = static_cast<double>(best_length) / kArcSamples;
+  arc.t1 = 2 * M_PI * best_start / kArcSamples;
+  arc.t2 = arc.t1 + 2 * M_PI * std::max(0, best_length - 1) / kArcSamples;
+  return arc;
+}
+
+/// Distance in pixels from p to the ellipse of moments Σ centred at c, to first order.
+double pixelDistance(const PixelEllipse &e, const vpImagePoint &p) {
+  const double du = p.get_u() - e.u, dv = p.get_v() - e.v;
+  const double det = e.n20 * e.n02 - e.n11 * e.n11;
+  if (!(det > 0)) return INFINITY;
+  const double q = (e.n02 * du * du - 2 * e.n11 * du * dv + e.n20 * dv * dv) / det;  // (p − c)ᵀ Σ⁻¹ (p − c), 4 on it
+  if (!(q > 0)) return INFINITY;
+  return std::hypot(du, dv) * std::fabs(1 - 2 / std::sqrt(q));
+}
+
+class EllipseTracker : public PrimitiveTracker {
+ public:
+  EllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam) : settings_(settings), cam_(cam) {
+    // In 3.5.0 the ellipse's sample step is an angle in degrees.
+    configureMe(me_, settings, settings.ellipse_sample_step);
+  }
+
+  void init(const vpImage<unsigned char> &I, const TrackerSeed &seed) override {
+    ellipse_ = newEllipse();
+    try {
+      if (seed.ellipse_points.size() >= 5) {
+        ellipse_->initTracking(I, seed.ellipse_points);
+      } else if (seed.has_ellipse) {
+        PixelEllipse e;
+        e.u = seed.ellipse_center.get_u(), e.v = seed.ellipse_center.get_v();
+        e.n20 = seed.n20, e.n11 = seed.n11, e.n02 = seed.n02;
+        startAt(I, fromPixels(e), "initialisation failed", seed.exact ? 1 : me_.getRange());
+      } else {
+        throw TrackingLost("an ellipse needs five contour points or its moments to start");
+      }
+    } catch (const vpException &e) {
+      throw TrackingLost("ellipse: initialisation failed (" + what(e) + ")");
+    }
+    whole_ = true;
+    measure(I);
+    arc_ = visibleArc(toPixels(cam_, *measurement_.ellipse), I.getWidth(), I.getHeight());
+  }
+
+  void track(const vpImage<unsigned char> &I, const TrackGuide &guide) override {
+    const ImageEllipse before = *measurement_.ellipse;
+    const ImageEllipse predicted = guide.predicted && guide.predicted->ellipse ? *guide.predicted->ellipse : before;
+    arc_ = visibleArc(toPixels(cam_, predicted), I.getWidth(), I.getHeight());
+    if (arc_.fraction < kMinVisibleFraction)
+      throw TrackingLost("ellipse: only " + std::to_string(static_cast<int>(100 * arc_.fraction)) +
+                         " % of its contour in view");
+    const bool moved = cam_.get_px() * std::hypot(predicted.xc - before.xc, predicted.yc - before.yc) > kReplacePx ||
+                       std::fabs((predicted.n20 + predicted.n02) / (before.n20 + before.n02) - 1) > kRestartSizeFraction;
+    // Partly in view, the part in view changes with the image border: sample the contour again.
+    const bool resample = moved || !arc_.whole() || !whole_;
+    try {
+      RangeFor range(me_, guide.range);
+      if (resample) startAt(I, predicted, "", guide.range);
+      else ellipse_->track(I);
+    } catch (const std::exception &) {
+      RangeFor range(me_, guide.retry_range);
+      startAt(I, predicted, "lost", guide.retry_range);
+    }
+    const bool strays = measure(I);
+    // Restart ViSP's tracker from the refined ellipse when it strays from it
+    // (its whole-pixel sites bias its own fit: small ellipses slowly shrink
+    // onto the shading), or when only an arc of a whole ellipse's sites is
+    // left (a poorly conditioned fit): the contour is then sampled again.
+    const bool one_arc = arc_.whole() && ellipse_->numberOfSignal() < kResampleFraction * ellipse_->getExpectedDensity();
+    if (!resample && (strays || one_arc)) {
+      const ImageMeasurement refined = measurement_;
+      ++restarts_;
+      startAt(I, *refined.ellipse, "restart failed", 1);
+      if (one_arc) measure(I);
+      else measurement_ = refined;
+    }
+    judge();
+  }
+
+  ImageMeasurement measurement() const override { return measurement_; }
+  unsigned restarts() const override { return restarts_; }
+
+  void draw(vpImage<vpRGBa> &I, const vpColor &color) const override {
+    const vpColVector n = ellipse_->get_nij();
+    drawEllipse(I, ellipse_->getCenter(), n[0], n[1], n[2], color, 2);
+    drawSites(I, ellipse_->getMeList());
+  }
+
+ private:
+  std::unique_ptr<vpMeEllipse> newEllipse() {
+    auto e = std::make_unique<vpMeEllipse>();
+    e->setMe(&me_);
+    e->setDisplay(vpMeSite::NONE);
+    return e;
+  }
+
+  ImageEllipse fromPixels(const PixelEllipse &p) const {
+    const double px = cam_.get_px(), py = cam_.get_py();
+    return {(p.u - cam_.get_u0()) / px, (p.v - cam_.get_v0()) / py, p.n20 / (px * px), p.n11 / (px * py),
+            p.n02 / (py * py)};
+  }
+
+  /// (Re)starts the moving edges on the ellipse e.
+  void startAt(const vpImage<unsigned char> &I, const ImageEllipse &e, const std::string &failure, unsigned init_range) {
+    const PixelEllipse p = toPixels(cam_, e);
+    vpColVector param(5);
+    param[0] = p.u, param[1] = p.v, param[2] = p.n20, param[3] = p.n11, param[4] = p.n02;
+    const VisibleArc arc = visibleArc(p, I.getWidth(), I.getHeight());
+    try {
+      ellipse_ = newEllipse();
+      ellipse_->setInitRange(init_range);
+      // The whole contour even when part of it is out of view: vpMeEllipse
+      // samples only what is in the image, and its arc mode (3.5.0) loses the
+      // sites at the ends of the arc.
+      ellipse_->initTracking(I, param);
+    } catch (const vpException &error) {
+      throw TrackingLost("ellipse: " + (failure.empty() ? what(error) : failure + " (" + what(error) + ")"));
+    }
+    whole_ = arc.whole();
+  }
+
+  void judge() const {
+    const double expected = arc_.fraction * 360.0 / settings_.ellipse_sample_step;
+    const unsigned sites = ellipse_->numberOfSignal();
+    if (sites < std::max<double>(kMinSites, settings_.min_site_fraction * expected))
+      throw TrackingLost("ellipse: only " + std::to_string(sites) + " moving-edge sites on the " +
+                         std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view (expected about " +
+                         std::to_string(static_cast<int>(expected)) + ")");
+    if (residual_ > settings_.max_residual_px)
+      throw TrackingLost("ellipse: the edge does not fit an ellipse (median residual " + std::to_string(residual_) +
+                         " px)");
+  }
+
+  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
+  /// again. Returns whether ViSP's own ellipse strays from the refined one.
+  bool measure(const vpImage<unsigned char> &I) {
+    const vpImagePoint c = ellipse_->getCenter();
+    const vpColVector n = ellipse_->get_nij();
+    PixelEllipse visp;
+    visp.u = c.get_u(), visp.v = c.get_v(), visp.n20 = n[0], visp.n11 = n[1], visp.n02 = n[2];
+    const ImageEllipse tracked = fromPixels(visp);
+    measurement_ = {{}, tracked};
+    residual_ = 0;
+    const double det = n[0] * n[2] - n[1] * n[1];
+    if (!(det > 0)) throw TrackingLost("ellipse: degenerate (its moments are not those of an ellipse)");
+    std::vector<vpImagePoint> edges;
+    for (const auto &site : goodSites(ellipse_->getMeList())) {
+      // Normal of the conic (p − c)ᵀ Σ⁻¹ (p − c) = 4 at p: Σ⁻¹ (p − c).
+      const double du = site.get_u() - c.get_u(), dv = site.get_v() - c.get_v();
+      double nu = (n[2] * du - n[1] * dv) / det, nv = (-n[1] * du + n[0] * dv) / det;
+      const double norm = std::hypot(nu, nv);
+      if (norm <= 0) continue;
+      if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
+    }
+    const auto fitted = fitEllipse(edges, cam_);
+    const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
+    std::vector<double> distances;
+    for (const auto &p : edges) distances.push_back(pixelDistance(result, p));
+    residual_ = median(distances);
+    if (!fitted) return false;
+    measurement_.ellipse = *fitted;
+    const double centre_gap = cam_.get_px() * std::hypot(fitted->xc - tracked.xc, fitted->yc - tracked.yc);
+    const double size_gap = std::fabs((fitted->n20 + fitted->n02) / (tracked.n20 + tracked.n02) - 1);
+    return centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction;
+  }
+
+  TrackerSpec settings_;
+  vpCameraParameters cam_;
+  vpMe me_;
+  ImageMeasurement measurement_;
+  std::unique_ptr<vpMeEllipse> ellipse_;
+  VisibleArc arc_;
+  bool whole_ = true;  ///< the moving edges sample the whole contour (else an arc)
+  double residual_ = 0;
+  unsigned restarts_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<PrimitiveTracker> makeEllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam) {
+  return std::make_unique<EllipseTracker>(settings, cam);
+}
+
+}  // namespace primservo

@@ -1,0 +1,150 @@
+#include "PrimitiveMotion.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <visp3/core/vpMath.h>
+
+#include "visp_ext/LineConvention.h"
+
+namespace primservo {
+namespace {
+
+// Motion noise of a hand-held camera per frame (open loop), and what is left
+// of it when the camera's own motion is fed in (closed loop).
+constexpr double kMeasurementPx = 0.5, kMeasurementDeg = 0.2, kMeasurementMoment = 0.01;
+constexpr double kAccelerationPx[2] = {8.0, 2.0};       // px / frame², open, closed loop
+constexpr double kAccelerationDeg[2] = {1.5, 0.5};      // deg / frame²
+constexpr double kAccelerationMoment[2] = {0.04, 0.01}; // relative / frame²
+constexpr double kInitialRatePx[2] = {20.0, 2.0};       // px / frame
+constexpr double kInitialRateDeg[2] = {3.0, 0.5};
+constexpr double kInitialRateMoment[2] = {0.05, 0.01};
+constexpr double kRangeSigmas = 2.5;   // the search covers this many standard deviations of the prediction
+constexpr double kMomentGateFloor = 0.5;  // relative change of a moment always accepted
+
+}  // namespace
+
+std::vector<double> flattenMeasurement(const ImageMeasurement &m) {
+  std::vector<double> v;
+  for (const auto &l : m.lines) v.insert(v.end(), {l.rho, l.theta});
+  if (m.ellipse) v.insert(v.end(), {m.ellipse->xc, m.ellipse->yc, m.ellipse->n20, m.ellipse->n11, m.ellipse->n02});
+  return v;
+}
+
+ImageMeasurement unflattenMeasurement(const ImageMeasurement &shape, const std::vector<double> &v) {
+  ImageMeasurement m = shape;
+  size_t i = 0;
+  for (auto &l : m.lines) l.rho = v.at(i++), l.theta = v.at(i++);
+  if (m.ellipse) *m.ellipse = {v.at(i), v.at(i + 1), v.at(i + 2), v.at(i + 3), v.at(i + 4)};
+  return m;
+}
+
+ImageMeasurement alignToReference(const ImageMeasurement &m, const ImageMeasurement &reference) {
+  ImageMeasurement out = m;
+  for (size_t k = 0; k < out.lines.size() && k < reference.lines.size(); ++k) {
+    auto &l = out.lines[k];
+    const auto &r = reference.lines[k];
+    if (std::fabs(wrapAngle(l.theta - r.theta)) > M_PI / 2) l.rho = -l.rho, l.theta += M_PI;
+    l.theta = r.theta + wrapAngle(l.theta - r.theta);
+  }
+  return out;
+}
+
+PrimitiveMotion::PrimitiveMotion(const TrackerSpec &settings, const vpCameraParameters &cam, double dt,
+                                 bool camera_motion_known)
+    : settings_(settings), cam_(cam), dt_(dt), known_(camera_motion_known) {}
+
+std::vector<PrimitiveMotion::Kind> PrimitiveMotion::kinds(const ImageMeasurement &m) const {
+  std::vector<Kind> k;
+  for (size_t i = 0; i < m.lines.size(); ++i) k.insert(k.end(), {Kind::Position, Kind::Angle});
+  if (m.ellipse) k.insert(k.end(), {Kind::Position, Kind::Position, Kind::Moment, Kind::Moment, Kind::Moment});
+  return k;
+}
+
+void PrimitiveMotion::restart(const ImageMeasurement &m) {
+  shape_ = m;
+  const int mode = known_ ? 1 : 0;
+  const double px = cam_.get_px();
+  // Per frame → per second: a rate r per frame is r / dt; an acceleration a per
+  // frame² is white noise of spectral density a² / dt³ (ViSP's constant-velocity Q).
+  const double moment_scale = m.ellipse ? std::sqrt(std::fabs(m.ellipse->n20 * m.ellipse->n02)) : 0.0;
+  std::vector<MotionNoise> noise;
+  for (Kind kind : kinds(m)) {
+    double unit = 1, measure = 0, accel = 0, rate = 0;
+    switch (kind) {
+      case Kind::Position: unit = 1 / px, measure = kMeasurementPx, accel = kAccelerationPx[mode], rate = kInitialRatePx[mode]; break;
+      case Kind::Angle: unit = vpMath::rad(1), measure = kMeasurementDeg, accel = kAccelerationDeg[mode], rate = kInitialRateDeg[mode]; break;
+      case Kind::Moment: unit = moment_scale, measure = kMeasurementMoment, accel = kAccelerationMoment[mode], rate = kInitialRateMoment[mode]; break;
+    }
+    noise.push_back({measure * unit, accel * unit / std::pow(dt_, 1.5), rate * unit / dt_});
+  }
+  filter_ = MotionFilter(noise, dt_);
+  filter_.update(flattenMeasurement(m));
+}
+
+std::optional<ImageMeasurement> PrimitiveMotion::predicted() const {
+  if (!filter_.started()) return std::nullopt;
+  return unflattenMeasurement(shape_, filter_.predicted());
+}
+
+double PrimitiveMotion::positionSigmaPx() const {
+  if (!filter_.started()) return 0;
+  const auto sigma = filter_.predictionSigma();
+  const auto k = kinds(shape_);
+  double worst = 0;
+  for (size_t i = 0; i < k.size(); ++i)
+    if (k[i] == Kind::Position) worst = std::max(worst, sigma[i] * cam_.get_px());
+  return worst;
+}
+
+TrackGuide PrimitiveMotion::guide() const {
+  TrackGuide g;
+  g.predicted = predicted();
+  const double wanted = std::ceil(kRangeSigmas * positionSigmaPx());
+  g.range = static_cast<unsigned>(std::clamp<double>(wanted, settings_.range, settings_.max_range));
+  g.retry_range = static_cast<unsigned>(settings_.max_range);
+  return g;
+}
+
+void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) const {
+  if (!filter_.started()) return;
+  const auto z = flattenMeasurement(alignToReference(m, *predicted()));
+  const auto p = filter_.predicted(), sigma = filter_.predictionSigma();
+  const auto k = kinds(shape_);
+  if (z.size() != p.size()) return;
+  static const char *names[] = {"rho", "theta", "xc", "yc", "n20", "n11", "n02"};
+  for (size_t i = 0; i < z.size(); ++i) {
+    double floor = 0, shown_scale = 1;
+    const char *unit = "";
+    switch (k[i]) {
+      case Kind::Position: floor = settings_.max_jump_px / cam_.get_px(), shown_scale = cam_.get_px(), unit = " px"; break;
+      case Kind::Angle: floor = vpMath::rad(settings_.max_jump_deg), shown_scale = 180 / M_PI, unit = " deg"; break;
+      case Kind::Moment:
+        // Relative; n11 (0 for a circle) at the scale of n20 and n02 beside it (ellipse: xc yc n20 n11 n02).
+        floor = kMomentGateFloor * (i == 3 ? std::sqrt(std::fabs(p[2] * p[4])) : std::fabs(p[i]));
+        break;
+    }
+    const double limit = std::max(floor, settings_.gate_sigma * sigma[i]);
+    const double innovation = std::fabs(z[i] - p[i]);
+    if (!(innovation <= limit)) {
+      const char *name = m.lines.empty() ? names[2 + i] : names[i % 2];
+      char text[200];
+      std::snprintf(text, sizeof text, "%s: %s is %.3g%s from its prediction (gate %.3g%s): not the tracked object",
+                    what.c_str(), name, innovation * shown_scale, unit, limit * shown_scale, unit);
+      throw TrackingLost(text);
+    }
+  }
+}
+
+ImageMeasurement PrimitiveMotion::update(const ImageMeasurement &m) {
+  if (!filter_.started() || flattenMeasurement(m).size() != flattenMeasurement(shape_).size()) {
+    restart(m);
+    return m;
+  }
+  const ImageMeasurement aligned = alignToReference(m, *predicted());
+  filter_.update(flattenMeasurement(aligned));
+  shape_ = aligned;
+  return aligned;
+}
+
+}  // namespace primservo
