@@ -9,10 +9,14 @@ SPEC keys::
              albedo: 200, seed: 1, occluder: {rect: [u0, v0, u1, v1], grey: 30, frames: [a, b]}}
     desired: [0, 0, 1, 0, 0, 0]          # desired pose of the written task (default: the task's)
 
-Writes ``image.%04d.png`` (frame 0 first), ``ground_truth.csv`` (``frame``, cMo pose
-``cMo_tx..cMo_rz``, camera pose in the object frame ``cam_tx..cam_rz`` — θu in radians —
-and the exact features under their task names, lines aligned frame to frame starting from
-s_d), and ``task.yaml``: the task with ``pose.initial`` = frame 0, ``pose.desired``, and
+Writes ``image.%04d.png`` (frame 0 first), ``mask.%04d.png`` (which pixels show which
+primitive: k + 1 for scene primitive k, 0 elsewhere), ``ground_truth.csv`` (``frame``, cMo
+pose ``cMo_tx..cMo_rz``, camera pose in the object frame ``cam_tx..cam_rz`` — θu in radians —
+the exact features under their task names, lines aligned frame to frame starting from s_d,
+``visible`` (``k:visible`` with several primitives): the fraction of each primitive's contour
+inside the image, and ``distractor:rho, distractor:theta`` when a board is a distractor
+(see :mod:`primservo_harness.props`); with motion blur every feature is the mid-exposure
+one), and ``task.yaml``: the task with ``pose.initial`` = frame 0, ``pose.desired``, and
 ``init`` pixel points per primitive from frame 0's ground truth (cylinder: 2 points on each
 limb, [l1a, l1b, l2a, l2b]; sphere: 8 contour points; line: 2 points; square: the 4 corners;
 point: its pixel), so that ``primservo run task.yaml --images DIR/image.%04d.png`` accepts it.
@@ -33,8 +37,9 @@ from . import taskfile as tf
 from .oracle import features as F
 from .oracle import scene as S
 from .oracle import se3
-from .render import RenderSettings, render
-from .trajectory import build_trajectory
+from .render import HARNESS_ONLY_KEYS, RenderSettings, owner_mask, render_exposed
+from .trajectory import build_trajectory, exposure_poses
+from .visibility import line_edge, visible_fraction
 
 
 def load_spec(path):
@@ -72,8 +77,29 @@ def ground_truth(task, poses, scene=None):
     return task.feature_names(), np.array(rows)
 
 
-def init_points(prim, cMo, cam):
-    """Pixel points [[u, v], ...] that initialise a tracker on this primitive in a frame."""
+def extra_ground_truth(task, scene, poses, cam, props, names, gt):
+    """(names, (N, m) values): each primitive's visible contour fraction, then the distractor
+    line (ρ, θ), aligned to the line it stands beside."""
+    several = len(scene) > 1
+    cols = [f"{k}:visible" if several else "visible" for k in range(len(scene))]
+    rows = [[visible_fraction(k, prim, cMo, cam, props) for k, prim in enumerate(scene)] for cMo in poses]
+    distractors = [b for b in props if b.get("distractor_for") is not None]
+    if distractors:
+        b = distractors[0]
+        k = int(b["distractor_for"])
+        prefix = f"{k}:" if several else ""
+        i = names.index(f"{prefix}rho")
+        cols += ["distractor:rho", "distractor:theta"]
+        P, d, _ = b["edge"]
+        for row, cMo, s in zip(rows, poses, gt):
+            rho, th = F.line3d_features(se3.transform_point(cMo, P), se3.transform_direction(cMo, d))
+            row += list(F.align_line(rho, th, s[i], s[i + 1]))
+    return cols, np.array(rows, dtype=float).reshape(len(poses), len(cols))
+
+
+def init_points(prim, cMo, cam, edge=None):
+    """Pixel points [[u, v], ...] that initialise a tracker on this primitive in a frame
+    (``edge``: the (point, direction, length) of a line's finite edge, when it has one)."""
     W, H = cam.width, cam.height
 
     def visible_pair(p0, d, half):
@@ -108,6 +134,9 @@ def init_points(prim, cMo, cam):
         xy = np.array([xc, yc])[:, None] + root @ np.vstack([np.cos(a), np.sin(a)])
         u, v = cam.to_pixels(xy[0], xy[1])
         return [[float(x), float(y)] for x, y in zip(u, v)]
+    if t == "line" and edge is not None:
+        P, d, length = edge
+        return visible_pair(se3.transform_point(cMo, P), se3.transform_direction(cMo, d), 0.5 * length)
     if t == "line":
         return visible_pair(se3.transform_point(cMo, prim["point"]), se3.transform_direction(cMo, prim["direction"]), 2.0)
     if t == "square":
@@ -122,20 +151,25 @@ def init_points(prim, cMo, cam):
 
 
 def _render_chunk(args):
-    scene, poses, cam, settings, frames, pattern = args
-    for k, cMo in zip(frames, poses):
-        cv2.imwrite(pattern % k, render(scene, cMo, cam, settings, k), [cv2.IMWRITE_PNG_COMPRESSION, 1])
+    scene, exposures, cam, settings, frames, pattern = args
+    mask_pattern = pattern.replace("image.", "mask.")
+    for k, sub in zip(frames, exposures):
+        img, owner = render_exposed(scene, sub, cam, settings, k)
+        cv2.imwrite(pattern % k, img, [cv2.IMWRITE_PNG_COMPRESSION, 1])
+        cv2.imwrite(mask_pattern % k, owner_mask(owner), [cv2.IMWRITE_PNG_COMPRESSION, 1])
     return len(frames)
 
 
 def render_sequence(scene, poses, cam, settings, out_dir, workers=None):
-    """Render every pose to out_dir/image.%04d.png, in parallel over frames."""
+    """Render every pose to out_dir/image.%04d.png (and its mask.%04d.png), in parallel over
+    frames; with ``settings.exposure`` each frame integrates the camera over its exposure."""
     out_dir = Path(out_dir)
     pattern = str(out_dir / "image.%04d.png")
     workers = workers or os.cpu_count() or 1
     n = len(poses)
     chunks = [list(range(i, n, workers)) for i in range(workers)]
-    jobs = [(scene, [poses[k] for k in c], cam, settings, c, pattern) for c in chunks if c]
+    jobs = [(scene, [exposure_poses(poses, k, settings.exposure, settings.exposure_samples) for k in c],
+             cam, settings, c, pattern) for c in chunks if c]
     if workers == 1 or n < 8:
         for j in jobs:
             _render_chunk(j)
@@ -149,7 +183,11 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     """Run a spec; returns dict(out, frames, task, ground_truth, pattern)."""
     spec, raw = load_spec(spec_path)
     task = tf.task_from_dict(raw, spec_path)
-    poses = build_trajectory(spec.get("trajectory"), task.initial)
+    traj = copy.deepcopy(spec.get("trajectory") or {})
+    for seg in traj.get("segments") or []:
+        if seg.get("type") == "handheld":
+            seg.setdefault("focal", task.camera.px)  # speeds in px of the task's camera
+    poses = build_trajectory(traj, task.initial)
     if frames is not None:
         poses = poses[:frames]
     out = Path(out_dir)
@@ -160,22 +198,26 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     pattern = render_sequence(scene, poses, cam, settings, out, workers)
 
     names, gt = ground_truth(task, poses, scene)
+    extra_names, extra = extra_ground_truth(task, scene, poses, cam, settings.props, names, gt)
     with open(out / "ground_truth.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         pose_cols = [f"cMo_{c}" for c in ("tx", "ty", "tz", "rx", "ry", "rz")]
         cam_cols = [f"cam_{c}" for c in ("tx", "ty", "tz", "rx", "ry", "rz")]
-        w.writerow(["frame"] + pose_cols + cam_cols + names)
-        for k, (cMo, s) in enumerate(zip(poses, gt)):
+        w.writerow(["frame"] + pose_cols + cam_cols + names + extra_names)
+        for k, (cMo, s, e) in enumerate(zip(poses, gt, extra)):
             w.writerow([k] + [f"{x:.12g}" for x in np.concatenate(
-                [se3.matrix_to_pose(cMo), se3.matrix_to_pose(se3.inverse(cMo)), s])])
+                [se3.matrix_to_pose(cMo), se3.matrix_to_pose(se3.inverse(cMo)), s, e])])
 
     out_task = copy.deepcopy(raw)
+    if isinstance(out_task.get("render"), dict):  # primservo rejects the harness's own render keys
+        for key in HARNESS_ONLY_KEYS:
+            out_task["render"].pop(key, None)
     out_task["name"] = f"{task.name}-generated"
     out_task.setdefault("pose", {})["initial"] = tf.pose_to_file(poses[0])
     if task.desired is None:
         out_task["pose"]["desired"] = tf.pose_to_file(poses[-1])
-    for prim_raw, prim in zip(out_task["scene"], scene):
-        pts = init_points(prim, poses[0], cam)
+    for k, (prim_raw, prim) in enumerate(zip(out_task["scene"], scene)):
+        pts = init_points(prim, poses[0], cam, line_edge(k, settings.props))
         if pts is not None:
             prim_raw["init"] = pts
     out_task.setdefault("control", {})["iterations"] = len(poses)

@@ -8,6 +8,11 @@ re-cast with ``supersample``² sub-pixel rays and averaged, which gives
 anti-aliased, sub-pixel-accurate edges. Then: lighting gradient, optional
 occluder rectangle, Gaussian blur, Gaussian noise, 8-bit quantisation.
 
+Render-only boards (``render.props``, :mod:`primservo_harness.props`) are drawn like the
+scene, optionally textured. Motion blur (``exposure`` > 0, a fraction of the frame interval)
+averages ``exposure_samples`` renders at poses spread over the exposure, centred on the
+frame's pose (:func:`render_exposed`); blur, noise and quantisation come after.
+
 Shading is Lambertian, ``grey = albedo (ambient + (1 − ambient) max(0, n·l))``
 with ``l`` the unit direction to a light in the camera frame.
 """
@@ -20,6 +25,7 @@ import numpy as np
 
 from .oracle import features as F
 from .oracle.se3 import transform_direction, transform_point
+from .props import props_from_render, sample_texture
 
 
 @dataclass(frozen=True)
@@ -34,15 +40,25 @@ class RenderSettings:
     supersample: int = 21               # sub-pixel rays per silhouette pixel (Fibonacci lattice)
     seed: int = 1
     occluder: dict | None = None        # {rect: [u_min, v_min, u_max, v_max], grey: 30, frames: [from, to)}
+    exposure: float = 0.0               # motion blur: shutter open this fraction of the frame interval
+    exposure_samples: int = 7           # renders averaged over the exposure
+    props: tuple = ()                   # normalised boards (props.board) drawn but not tracked
     extra: dict = field(default_factory=dict)
 
     @staticmethod
     def from_dict(d):
         d = dict(d or {})
-        known = {k: d.pop(k) for k in list(d) if k in RenderSettings.__dataclass_fields__ and k != "extra"}
+        props = tuple(props_from_render(d))
+        d.pop("props", None)
+        known = {k: d.pop(k) for k in list(d) if k in RenderSettings.__dataclass_fields__ and k not in ("extra", "props")}
         if "light" in known:
             known["light"] = tuple(float(x) for x in known["light"])
-        return RenderSettings(**known, extra=d)
+        return RenderSettings(**known, props=props, extra=d)
+
+
+# render keys that only the harness reads (primservo rejects unknown keys: generate leaves
+# these out of the task file it writes)
+HARNESS_ONLY_KEYS = ("albedo", "ambient", "light", "supersample", "occluder", "exposure", "exposure_samples", "props")
 
 
 _FIB = {8: 5, 13: 8, 21: 13, 34: 21, 55: 34, 89: 55}
@@ -70,11 +86,17 @@ def _cap_visible(Pc, n_out, r, cam):
     return u.max() >= -2 and u.min() <= cam.width + 1 and v.max() >= -2 and v.min() <= cam.height + 1
 
 
-def _prims_in_camera(scene, cMo, cam):
+def _prims_in_camera(scene, cMo, cam, props=()):
     out = []
-    for prim in scene:
+    for b in props:
+        q = {"type": "board", "albedo": b["grey"], "C": transform_point(cMo, b["C"]),
+             "e1": transform_direction(cMo, b["e1"]), "e2": transform_direction(cMo, b["e2"]),
+             "n": transform_direction(cMo, b["n"]), "h1": b["h1"], "h2": b["h2"], "texture": b["texture"],
+             "owner": -1 if b["edge_of"] is None else int(b["edge_of"])}
+        out.append(q)
+    for k, prim in enumerate(scene):
         t = prim["type"]
-        q = {"type": t, "albedo": float(prim.get("grey", prim.get("albedo", -1)))}
+        q = {"type": t, "albedo": float(prim.get("grey", prim.get("albedo", -1))), "owner": k}
         if t == "sphere":
             q.update(c=transform_point(cMo, prim["center"]), r=float(prim["radius"]))
         elif t == "cylinder":
@@ -113,7 +135,8 @@ def _bbox(q, cam, margin=3):
             pts = np.array([q["P"] + i * q["h"] * a + j * q["r"] * b + k * q["r"] * c
                             for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)])
         else:
-            pts = np.array([q["C"] + i * q["h"] * q["e1"] + j * q["h"] * q["e2"] for i in (-1, 1) for j in (-1, 1)])
+            h1, h2 = (q["h1"], q["h2"]) if q["type"] == "board" else (q["h"], q["h"])
+            pts = np.array([q["C"] + i * h1 * q["e1"] + j * h2 * q["e2"] for i in (-1, 1) for j in (-1, 1)])
         if np.any(pts[:, 2] < 1e-3):
             return 0, 0, W - 1, H - 1
         pts_x, pts_y = pts[:, 0] / pts[:, 2], pts[:, 1] / pts[:, 2]
@@ -171,21 +194,22 @@ def _intersect_raw(q, dx, dy):
                 ny = np.where(hit, sgn * a[1], ny)
                 nz = np.where(hit, sgn * a[2], nz)
         return t, (nx, ny, nz)
-    if q["type"] == "square":
-        C, n, h = q["C"], q["n"], q["h"]
+    if q["type"] in ("square", "board"):
+        C, n = q["C"], q["n"]
+        h1, h2 = (q["h1"], q["h2"]) if q["type"] == "board" else (q["h"], q["h"])
         dn = dx * n[0] + dy * n[1] + n[2]
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (C @ n) / dn
             ex, ey, ez = t * dx - C[0], t * dy - C[1], t - C[2]
         e1, e2 = q["e1"], q["e2"]
-        inside = (np.abs(ex * e1[0] + ey * e1[1] + ez * e1[2]) <= h) & (np.abs(ex * e2[0] + ey * e2[1] + ez * e2[2]) <= h)
+        inside = (np.abs(ex * e1[0] + ey * e1[1] + ez * e1[2]) <= h1) & (np.abs(ex * e2[0] + ey * e2[1] + ez * e2[2]) <= h2)
         t = np.where(inside & (t > 0), t, np.inf)
         ones = np.ones(dx.shape)
         return t, (n[0] * ones, n[1] * ones, n[2] * ones)
     return inf, (inf, inf, inf)
 
 
-def _shade(q, normal, dx, dy, st):
+def _shade(q, normal, dx, dy, st, t):
     nx, ny, nz = normal
     # face the camera: the normal must point against the ray
     flip = np.where(nx * dx + ny * dy + nz > 0, -1.0, 1.0)
@@ -193,7 +217,14 @@ def _shade(q, normal, dx, dy, st):
     l = l / np.linalg.norm(l)
     lam = np.clip(flip * (nx * l[0] + ny * l[1] + nz * l[2]), 0.0, 1.0)
     albedo = q["albedo"] if q["albedo"] >= 0 else st.albedo
-    return albedo * (st.ambient + (1.0 - st.ambient) * lam)
+    grey = albedo * (st.ambient + (1.0 - st.ambient) * lam)
+    if q.get("texture") is not None:
+        tex, scale = q["texture"]
+        ex, ey, ez = t * dx - q["C"][0], t * dy - q["C"][1], t - q["C"][2]
+        a = ex * q["e1"][0] + ey * q["e1"][1] + ez * q["e1"][2]
+        b = ex * q["e2"][0] + ey * q["e2"][1] + ez * q["e2"][2]
+        grey = grey + sample_texture(tex, a, b, scale)
+    return grey
 
 
 def _cast(prims, boxes, us, vs, dx, dy, st):
@@ -214,7 +245,7 @@ def _cast(prims, boxes, us, vs, dx, dy, st):
         zb[closer] = t[closer]
         zbuf[sel] = zb
         g = grey[sel]
-        g[closer] = _shade(q, tuple(c[closer] for c in normal), sdx[closer], sdy[closer], st)
+        g[closer] = _shade(q, tuple(c[closer] for c in normal), sdx[closer], sdy[closer], st, t[closer])
         grey[sel] = g
     return grey
 
@@ -222,8 +253,38 @@ def _cast(prims, boxes, us, vs, dx, dy, st):
 def render(scene, cMo, cam, settings=None, frame=0):
     """Render the scene (task-file primitives, object frame) seen from cMo into a uint8 image."""
     st = settings or RenderSettings()
+    return finish(render_layers(scene, cMo, cam, st, st.supersample)[0], st, frame)
+
+
+def render_exposed(scene, poses, cam, settings=None, frame=0):
+    """Motion blur: the mean of renders at ``poses`` (the camera over the exposure), then blur,
+    noise and quantisation as :func:`render`; returns (uint8 image, owner mask of the middle
+    pose). Sub-pixel rays are fewer per render: the average over poses smooths the edges."""
+    st = settings or RenderSettings()
+    if len(poses) == 1:
+        grey, owner = render_layers(scene, poses[0], cam, st, st.supersample)
+        return finish(grey, st, frame), owner
+    ss = max(5, st.supersample // len(poses))
+    acc = np.zeros((cam.height, cam.width), np.float32)
+    owner = None
+    for i, cMo in enumerate(poses):
+        grey, own = render_layers(scene, cMo, cam, st, ss)
+        acc += grey
+        if i == len(poses) // 2:
+            owner = own
+    return finish(acc / np.float32(len(poses)), st, frame), owner
+
+
+def owner_mask(owner):
+    """uint8 mask: k + 1 where the pixel shows scene primitive k (boards with ``edge_of: k``
+    count as k), 0 elsewhere."""
+    return np.clip(owner + 1, 0, 255).astype(np.uint8)
+
+
+def render_layers(scene, cMo, cam, st, supersample):
+    """(float grey before the image effects, owner per pixel: scene index or −1)."""
     H, W = cam.height, cam.width
-    prims = _prims_in_camera(scene, cMo, cam)
+    prims = _prims_in_camera(scene, cMo, cam, st.props)
     grey = np.full((H, W), float(st.background), dtype=np.float32)
     ident = np.full((H, W), -1, dtype=np.int16)
     zbuf = np.full((H, W), np.inf)
@@ -240,7 +301,8 @@ def render(scene, cMo, cam, settings=None, frame=0):
             continue
         zb[closer] = t[closer]
         ident[v0:v1 + 1, u0:u1 + 1][closer] = i
-        grey[v0:v1 + 1, u0:u1 + 1][closer] = _shade(q, tuple(c[closer] for c in normal), dx[closer], dy[closer], st)
+        grey[v0:v1 + 1, u0:u1 + 1][closer] = _shade(q, tuple(c[closer] for c in normal), dx[closer], dy[closer], st,
+                                                    t[closer])
     # silhouette pixels: id differs from a 4-neighbour (both sides marked)
     edge = np.zeros((H, W), dtype=bool)
     dh = ident[:, 1:] != ident[:, :-1]
@@ -251,11 +313,19 @@ def render(scene, cMo, cam, settings=None, frame=0):
     edge[:-1, :] |= dv
     vs, us = np.nonzero(edge)
     if vs.size:
-        ox, oy = _lattice(st.supersample)
+        ox, oy = _lattice(supersample)
         su = us[:, None] + ox[None, :]
         sv = vs[:, None] + oy[None, :]
         dx, dy = cam.to_normalised(su, sv)
         grey[vs, us] = _cast(prims, boxes, us, vs, dx, dy, st).mean(axis=1)
+    owners = np.array([q["owner"] for q in prims] + [-1], dtype=np.int16)
+    return grey, owners[ident]
+
+
+def finish(grey, st, frame):
+    """Lighting gradient, occluder, blur, noise, quantisation of a float render."""
+    grey = grey.copy()
+    H, W = grey.shape
     if st.light_gradient:
         grey += np.linspace(0.0, st.light_gradient, W, dtype=np.float32)[None, :]
     occ = st.occluder

@@ -9,11 +9,16 @@ cMo)::
       - {type: orbit, frames: 300, axis: [0, 1, 0], center: [0, 0, 0], angle: 60}
       - {type: shake, frames: 100, amplitude: [0.005, 0.005, 0.005, 1, 1, 1], frequency: 1.5, dt: 0.04}
       - {type: hold, frames: 20}
+      - {type: handheld, focal: 800, legs: [[6, 12, 0], [4, 20, 135], [8, 7, -90]]}
     # or: poses: [[...], [...], ...]
 
 ``orbit`` turns the camera by ``angle`` degrees about an object-frame axis through ``center``,
 so the object keeps its place in the image; ``shake`` adds sinusoidal camera-frame offsets
-(each component its own phase) to the pose the segment starts from.
+(each component its own phase) to the pose the segment starts from. ``handheld`` turns the
+camera about its own centre, leg after leg ``[frames, speed, direction]``: the image centre
+moves ``speed`` px per frame (focal ``focal`` px) in the image direction ``direction``
+degrees (0 = +u, 90 = +v), so the image jumps at 5–25 px a frame and changes direction
+abruptly between legs as a hand-held camera's does.
 """
 from __future__ import annotations
 
@@ -73,7 +78,31 @@ def _shake(cMo, seg):
     return out
 
 
-SEGMENTS = {"approach": _approach, "orbit": _orbit, "shake": _shake,
+def image_shift_rotation(du, dv, focal):
+    """Rotation (3x3, camera frame) of the camera about its centre that moves the image
+    centre by (du, dv) px: a point on the optical axis goes to x = −tan α (about y),
+    y = tan β (about x), hence α = −atan(du/f), β = atan(dv/f)."""
+    return se3.exp_so3([np.arctan2(dv, focal), 0.0, 0.0]) @ se3.exp_so3([0.0, -np.arctan2(du, focal), 0.0])
+
+
+def _handheld(cMo, seg):
+    focal = float(seg.get("focal", 800.0))
+    legs = seg.get("legs")
+    if not legs or any(len(leg) != 3 for leg in legs):
+        raise TaskError("trajectory.segments[].legs: expected a list of [frames, speed_px, direction_deg]")
+    out = []
+    for frames, speed, direction in legs:
+        phi = np.radians(float(direction))
+        step = np.eye(4)
+        step[:3, :3] = image_shift_rotation(float(speed) * np.cos(phi), float(speed) * np.sin(phi), focal)
+        for _ in range(int(frames)):
+            # camera rotated by R in its own frame: new cMo = R^T cMo
+            cMo = se3.inverse(step) @ cMo
+            out.append(cMo)
+    return out
+
+
+SEGMENTS = {"handheld": _handheld, "approach": _approach, "orbit": _orbit, "shake": _shake,
             "hold": lambda cMo, seg: [cMo.copy() for _ in range(int(seg["frames"]))]}
 
 
@@ -91,7 +120,33 @@ def build_trajectory(spec, start=None):
         kind = seg.get("type")
         if kind not in SEGMENTS:
             raise TaskError(f"trajectory.segments[{i}].type: unknown '{kind}' (expected {', '.join(SEGMENTS)})")
-        if "frames" not in seg:
+        if "frames" not in seg and kind != "handheld":
             raise TaskError(f"trajectory.segments[{i}].frames: missing")
         poses.extend(SEGMENTS[kind](poses[-1], seg))
     return poses
+
+
+def interpolate_pose(A, B, s):
+    """cMo a fraction s ∈ [0, 1] of the way from A to B: the camera-frame motion D = B A⁻¹
+    scaled (rotation along its geodesic, translation linearly), applied to A."""
+    D = B @ se3.inverse(A)
+    S = np.eye(4)
+    S[:3, :3] = se3.exp_so3(s * se3.log_so3(D[:3, :3]))
+    S[:3, 3] = s * D[:3, 3]
+    return S @ A
+
+
+def exposure_poses(poses, k, exposure, samples):
+    """Poses of the camera while the shutter of frame k is open: ``samples`` instants spread
+    over ``exposure`` frame intervals centred on frame k (towards k−1 before, k+1 after; the
+    sequence's ends are held), so frame k's pose is the mid-exposure one."""
+    if exposure <= 0 or samples <= 1:
+        return [poses[k]]
+    out = []
+    for off in np.linspace(-exposure / 2, exposure / 2, samples):
+        j = k - 1 if off < 0 else k + 1
+        if 0 <= j < len(poses):
+            out.append(interpolate_pose(poses[k], poses[j], abs(off)))
+        else:
+            out.append(poses[k])
+    return out
