@@ -13,7 +13,12 @@ Built-in expectation sets (the paper's two experiments):
   0.50 ± 0.002 m (cam_tx..cam_tz: the camera in the object frame); sphere centred
   (final |(x_c, y_c)| · px < 0.5 px); tracking: centre within 0.5 px, μ within 2 %.
 
-Every check also states that primservo exited 0, wrote rows, and did not lose tracking.
+Every check also states that primservo exited 0, wrote rows, and kept tracking: no loss
+and no re-initialisation in summary.json (``losses``, ``reinitialised_frames``) and no
+untracked row. Accuracy against the ground truth is measured over the tracked rows only
+and says over how many; a tracked row further than ``WRONG_OBJECT_PX`` (or
+``WRONG_OBJECT_DEG`` for a line's angle) from the ground truth is counted as tracked on the
+wrong object.
 """
 from __future__ import annotations
 
@@ -27,6 +32,8 @@ from .oracle.features import align_line
 from .oracle.task import axis_index
 
 SETTLE = 10
+WRONG_OBJECT_PX = 8.0    # a tracked primitive this far from the ground truth follows another object
+WRONG_OBJECT_DEG = 5.0
 
 
 @dataclass
@@ -43,31 +50,86 @@ def _fmt(x, unit=""):
     return f"{x:.4g}{unit}"
 
 
+def _events(summary, key):
+    """Number of entries of a summary list (ints or {frame, iteration} records alike)."""
+    value = summary.get(key) if isinstance(summary, dict) else None
+    return len(value) if isinstance(value, list) else 0
+
+
+def tracked_rows(log):
+    return np.ones(len(log), bool) if not log.has("tracked") else log.col("tracked") > 0.5
+
+
 def generic_checks(log, returncode=0, stderr=""):
     out = [Result("primservo exit status", "0", str(returncode) + (f" ({stderr.strip().splitlines()[-1][:60]})"
                   if returncode and stderr.strip() else ""), returncode == 0),
            Result("log rows", "> 0", str(len(log)), len(log) > 0)]
-    lost = bool(log.summary.get("tracking_lost", False))
-    if log.has("tracked") and len(log):
-        lost = lost or not bool(log.col("tracked")[-1])
-    out.append(Result("tracking kept", "not lost", "lost at " + str(log.summary.get("lost_at")) if lost else "kept",
-                      not lost))
+    summary = log.summary if isinstance(log.summary, dict) else {}
+    lost = bool(summary.get("tracking_lost", False))
+    n_loss, n_reinit = _events(summary, "losses"), _events(summary, "reinitialised_frames")
+    n_untracked = int((~tracked_rows(log)).sum()) if len(log) else 0
+    parts = []
+    if lost:
+        parts.append(f"lost at {summary.get('lost_at')}")
+    if n_loss:
+        parts.append(f"{n_loss} loss{'es' if n_loss > 1 else ''}")
+    if n_reinit:
+        parts.append(f"{n_reinit} re-initialisation{'s' if n_reinit > 1 else ''}")
+    if n_untracked:
+        parts.append(f"{n_untracked} untracked row{'s' if n_untracked > 1 else ''}")
+    out.append(Result("tracking kept", "no loss, no re-init.", ", ".join(parts) if parts else "kept", not parts))
     return out
 
 
-def _line_errors(log, names):
-    """(max |Δρ|, max |Δθ|) over tracked rows, gt lines aligned to the tracked branch."""
+def line_errors_per_row(log, names):
+    """(|Δρ|, |Δθ|) per row (max over the lines of the scene), gt lines aligned to the
+    tracked branch; nan where there is no line."""
     s, gt = log.s, log.gt
-    rows = np.ones(len(log), bool) if not log.has("tracked") else log.col("tracked") > 0.5
-    drho, dth = [], []
+    drho, dth = np.full(len(log), np.nan), np.full(len(log), np.nan)
     for i, n in enumerate(names):
         base = n.split(":")[-1]
         if base.startswith("rho") and i + 1 < len(names):
-            for k in np.nonzero(rows)[0]:
+            for k in range(len(log)):
                 r, t = align_line(gt[k, i], gt[k, i + 1], s[k, i], s[k, i + 1])
-                drho.append(abs(s[k, i] - r))
-                dth.append(abs(s[k, i + 1] - t))
-    return (max(drho) if drho else np.nan), (max(dth) if dth else np.nan)
+                drho[k] = np.fmax(drho[k], abs(s[k, i] - r))
+                dth[k] = np.fmax(dth[k], abs(s[k, i + 1] - t))
+    return drho, dth
+
+
+def _line_errors(log, names):
+    """(max |Δρ|, max |Δθ|) over tracked rows."""
+    drho, dth = line_errors_per_row(log, names)
+    rows = tracked_rows(log) & np.isfinite(drho)
+    return (float(drho[rows].max()) if rows.any() else np.nan), (float(dth[rows].max()) if rows.any() else np.nan)
+
+
+def centre_errors_per_row(log, names):
+    """Image-centre error per row (normalised units, max over the scene's spheres and
+    ellipses: xc, yc or x, y followed by n20); nan where there is none."""
+    s, gt = log.s, log.gt
+    err = np.full(len(log), np.nan)
+    bases = [n.split(":")[-1] for n in names]
+    for i, base in enumerate(bases):
+        if (base == "xc" and i + 2 < len(names)) or (base == "x" and i + 2 < len(names) and bases[i + 2] == "n20"):
+            err = np.fmax(err, np.hypot(s[:, i] - gt[:, i], s[:, i + 1] - gt[:, i + 1]))
+    return err
+
+
+def over(log):
+    """' over N/M tracked rows' for a measured value."""
+    return f" ({int(tracked_rows(log).sum())}/{len(log)} rows)"
+
+
+def wrong_object(log, names, px):
+    """Rows marked tracked whose primitive is far from the ground truth (another object)."""
+    drho, dth = line_errors_per_row(log, names)
+    dc = centre_errors_per_row(log, names)
+    far = (np.nan_to_num(drho) * px > WRONG_OBJECT_PX) | (np.degrees(np.nan_to_num(dth)) > WRONG_OBJECT_DEG) | \
+          (np.nan_to_num(dc) * px > WRONG_OBJECT_PX)
+    bad = np.nonzero(far & tracked_rows(log))[0]
+    listed = ", ".join(str(int(log.iters[k])) for k in bad[:8]) + (", ..." if len(bad) > 8 else "")
+    return Result("tracked on the wrong object", f"0 rows (> {WRONG_OBJECT_PX:g} px)",
+                  f"{len(bad)} rows" + (f" (it. {listed})" if len(bad) else ""), len(bad) == 0)
 
 
 def first_below(err, iters, bound):
@@ -101,12 +163,13 @@ def paper_cylinder(log, task):
     return out
 
 
-def tracking_lines(log, names, px):
+def tracking_lines(log, names, px, tol_px=0.5, tol_deg=0.2):
     if log.gt is None:
         return [Result("tracked vs ground truth", "gt_* columns", "absent", False)]
     drho, dth = _line_errors(log, names)
-    return [Result("tracking: max |Δρ|", "< 0.5 px", _fmt(drho * px, " px"), bool(drho * px < 0.5)),
-            Result("tracking: max |Δθ|", "< 0.2°", _fmt(np.degrees(dth), "°"), bool(np.degrees(dth) < 0.2))]
+    return [Result("tracking: max |Δρ|", f"< {tol_px:g} px", _fmt(drho * px, " px") + over(log), bool(drho * px < tol_px)),
+            Result("tracking: max |Δθ|", f"< {tol_deg:g}°", _fmt(np.degrees(dth), "°") + over(log),
+                   bool(np.degrees(dth) < tol_deg))]
 
 
 def paper_sphere(log, task):
@@ -140,59 +203,80 @@ def paper_sphere(log, task):
     return out
 
 
-def tracking(log, task):
-    """Tracked features against the ground truth, whatever the primitives: lines
-    within 0.5 px in ρ and 0.2° in θ, ellipse centres within 0.5 px, μ within 2 %."""
+def tracking(log, task, tol=None):
+    """Tracked features against the ground truth, whatever the primitives, over the tracked
+    rows: lines within 0.5 px in ρ and 0.2° in θ, sphere centres within 0.5 px and μ within
+    2 %, ellipse centres within 1 px (``tol`` overrides: keys line_px, line_deg, centre_px);
+    and no tracked row on the wrong object."""
     if log.gt is None:
         return [Result("tracked vs ground truth", "gt_* columns", "absent", False)]
+    tol = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 0.5, "ellipse_px": 1.0, **(tol or {})}
     px = task.camera.px
     names = task.feature_names()
     out = []
+    rows = tracked_rows(log)
+    if not rows.any():
+        return [Result("tracked rows", "> 0", "0", False)]
     if any(n.split(":")[-1].startswith("rho") for n in names):
-        out += tracking_lines(log, names, px)
-    rows = np.ones(len(log), bool) if not log.has("tracked") else log.col("tracked") > 0.5
+        out += tracking_lines(log, names, px, tol["line_px"], tol["line_deg"])
     s, gt = log.s[rows], log.gt[rows]
+    bases = [n.split(":")[-1] for n in names]
     for i, n in enumerate(names):
-        prefix, base = (n.rsplit(":", 1) + [""])[:2] if ":" in n else ("", n)
-        label = f"{prefix}:" if prefix else ""
-        if base == "xc" and i + 2 < len(names):
-            dc = float(np.max(np.hypot(s[:, i] - gt[:, i], s[:, i + 1] - gt[:, i + 1])) * px)
-            dmu = float(np.max(np.abs(s[:, i + 2] - gt[:, i + 2]) / np.abs(gt[:, i + 2])))
-            out.append(Result(f"tracking: {label}centre", "< 0.5 px", _fmt(dc, " px"), dc < 0.5))
-            out.append(Result(f"tracking: {label}μ", "within 2 %", _fmt(100 * dmu, " %"), dmu < 0.02))
+        label = n.rsplit(":", 1)[0] + ":" if ":" in n else ""
+        is_sphere = bases[i] == "xc" and i + 2 < len(names)
+        is_ellipse = bases[i] == "x" and i + 2 < len(names) and bases[i + 2] == "n20"
+        if not (is_sphere or is_ellipse):
+            continue
+        bound = tol["sphere_px"] if is_sphere else tol["ellipse_px"]
+        dc = float(np.nanmax(np.hypot(s[:, i] - gt[:, i], s[:, i + 1] - gt[:, i + 1])) * px)
+        out.append(Result(f"tracking: {label}centre", f"< {bound:g} px", _fmt(dc, " px") + over(log), dc < bound))
+        if is_sphere:
+            dmu = float(np.nanmax(np.abs(s[:, i + 2] - gt[:, i + 2]) / np.abs(gt[:, i + 2])))
+            out.append(Result(f"tracking: {label}μ", "within 2 %", _fmt(100 * dmu, " %") + over(log), dmu < 0.02))
+    out.append(wrong_object(log, names, px))
     return out
 
 
 EXPECTATIONS = {"paper-cylinder": paper_cylinder, "paper-sphere": paper_sphere, "tracking": tracking}
 
 
-def evaluate(log, task, expect=None, returncode=0, stderr=""):
+def evaluate(log, task, expect=None, returncode=0, stderr="", tol=None):
     """All results for a run's log: generic checks, then the named expectation
-    set, or the tracking accuracy when the log has ground truth and no set is named."""
+    set, or the tracking accuracy when the log has ground truth and no set is named
+    (``tol``: the tracking tolerances, see :func:`tracking`)."""
     res = generic_checks(log, returncode, stderr)
     if expect and expect not in EXPECTATIONS:
         raise ValueError(f"--expect: unknown set '{expect}' (expected one of {', '.join(EXPECTATIONS)})")
     if not len(log):
         return res
-    if expect:
+    if expect == "tracking" or (not expect and log.gt is not None):
+        res += tracking(log, task, tol)
+    elif expect:
         res += EXPECTATIONS[expect](log, task)
-    elif log.gt is not None:
-        res += tracking(log, task)
     return res
 
 
 def with_ground_truth(log, gt_csv, names):
-    """Attach ground truth (a generated sequence's ground_truth.csv, one row per frame) to a
-    `run` log as gt_* and cam_* columns, frame = iteration."""
+    """Attach ground truth (a ``ground_truth.csv`` with a ``frame`` column and the features
+    under their task names, one row per frame) to a `run` log as gt_* and cam_* columns. A
+    row is matched by the log's ``frame`` column (the file's number) when it has one, else
+    by its iteration; a row whose frame has no ground truth gets nan."""
     cols = L.read_log_csv(gt_csv)
-    it = log.iters
+    key = log.col("frame").astype(int) if log.has("frame") else log.iters
+    frames = cols["frame"].astype(int) if "frame" in cols else np.arange(len(next(iter(cols.values()))))
+    where = {int(f): j for j, f in enumerate(frames)}
+    idx = np.array([where.get(int(k), -1) for k in key])
+
+    def pick(values):
+        return np.where(idx >= 0, values[np.clip(idx, 0, len(values) - 1)], np.nan)
+
     for i, n in enumerate(names):
         if n not in cols:
             raise L.LogError(f"{gt_csv}: no column '{n}'")
-        log.columns[f"gt_{i}"] = cols[n][np.clip(it, 0, len(cols[n]) - 1)]
+        log.columns[f"gt_{i}"] = pick(cols[n])
     for c in L.CAM:
         if c in cols:
-            log.columns[c] = cols[c][np.clip(it, 0, len(cols[c]) - 1)]
+            log.columns[c] = pick(cols[c])
     return log
 
 
@@ -210,8 +294,9 @@ def format_table(results):
 
 
 def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate", images=None,
-          ground_truth=None, existing=False):
-    """Run (unless ``existing``) and evaluate; returns (results, run_dir)."""
+          ground_truth=None, existing=False, tol=None, extra=()):
+    """Run (unless ``existing``) and evaluate; returns (results, run_dir). ``extra``: more
+    arguments of primservo (``--first``, ``--step``...)."""
     from . import taskfile as tf
     from .runner import find_primservo, run_primservo
 
@@ -220,7 +305,7 @@ def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate",
     rc, err = 0, ""
     if not existing:
         exe = find_primservo(primservo)
-        proc = run_primservo(exe, mode, task_path, run_dir, images)
+        proc = run_primservo(exe, mode, task_path, run_dir, images, extra=extra)
         rc, err = proc.returncode, proc.stderr
     try:
         log = L.read_run(run_dir)
@@ -229,4 +314,4 @@ def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate",
                 Result("log.csv readable", "yes", str(exc), False)], run_dir
     if ground_truth:
         with_ground_truth(log, ground_truth, task.feature_names())
-    return evaluate(log, task, expect, rc, err), run_dir
+    return evaluate(log, task, expect, rc, err, tol), run_dir
