@@ -16,7 +16,7 @@ the exact features under their task names, lines aligned frame to frame starting
 ``visible`` (``k:visible`` with several primitives): the fraction of each primitive's contour
 inside the image, and ``distractor:rho, distractor:theta`` when a board is a distractor
 (see :mod:`primservo_harness.props`); with motion blur every feature is the mid-exposure
-one), and ``task.yaml``: the task with ``pose.initial`` = frame 0, ``pose.desired``, and
+one, and the pose columns are that pose), and ``task.yaml``: the task with ``pose.initial`` = frame 0, ``pose.desired``, and
 ``init`` pixel points per primitive from frame 0's ground truth (cylinder: 2 points on each
 limb, [l1a, l1b, l2a, l2b]; sphere: 8 contour points; line: 2 points; square: the 4 corners;
 point: its pixel), so that ``primservo run task.yaml --images DIR/image.%04d.png`` accepts it.
@@ -38,7 +38,7 @@ from .oracle import features as F
 from .oracle import scene as S
 from .oracle import se3
 from .render import HARNESS_ONLY_KEYS, RenderSettings, owner_mask, render_exposed
-from .trajectory import build_trajectory, exposure_poses
+from .trajectory import build_trajectory, exposure_poses, mid_exposure_pose
 from .visibility import line_edge, visible_fraction
 
 
@@ -196,6 +196,8 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     cam = task.render_camera
     scene = task.render_scene
     pattern = render_sequence(scene, poses, cam, settings, out, workers)
+    if settings.exposure > 0 and settings.exposure_samples > 1:  # the truth of a blurred frame: mid-exposure
+        poses = [mid_exposure_pose(poses, k, settings.exposure) for k in range(len(poses))]
 
     names, gt = ground_truth(task, poses, scene)
     extra_names, extra = extra_ground_truth(task, scene, poses, cam, settings.props, names, gt)

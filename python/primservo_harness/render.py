@@ -10,8 +10,9 @@ occluder rectangle, Gaussian blur, Gaussian noise, 8-bit quantisation.
 
 Render-only boards (``render.props``, :mod:`primservo_harness.props`) are drawn like the
 scene, optionally textured. Motion blur (``exposure`` > 0, a fraction of the frame interval)
-averages ``exposure_samples`` renders at poses spread over the exposure, centred on the
-frame's pose (:func:`render_exposed`); blur, noise and quantisation come after.
+averages ``exposure_samples`` renders at poses spread over the exposure (the camera's path
+just before the frame's pose, :func:`trajectory.exposure_poses`; :func:`render_exposed`);
+blur, noise and quantisation come after.
 
 Shading is Lambertian, ``grey = albedo (ambient + (1 − ambient) max(0, n·l))``
 with ``l`` the unit direction to a light in the camera frame.

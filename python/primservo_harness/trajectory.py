@@ -137,16 +137,18 @@ def interpolate_pose(A, B, s):
 
 
 def exposure_poses(poses, k, exposure, samples):
-    """Poses of the camera while the shutter of frame k is open: ``samples`` instants spread
-    over ``exposure`` frame intervals centred on frame k (towards k−1 before, k+1 after; the
-    sequence's ends are held), so frame k's pose is the mid-exposure one."""
-    if exposure <= 0 or samples <= 1:
+    """Poses of the camera while the shutter of frame k is open: ``samples`` instants over
+    the last ``exposure`` frame intervals before frame k's pose, on the straight piece from
+    pose k−1 to pose k. Inside one piece the motion is uniform, so the blurred edge's
+    mid-grey crossing is the mid-exposure edge (:func:`mid_exposure_pose`); a window across
+    a turn would have no such point. Frame 0 has no motion before it and is sharp."""
+    if exposure <= 0 or samples <= 1 or k == 0:
         return [poses[k]]
-    out = []
-    for off in np.linspace(-exposure / 2, exposure / 2, samples):
-        j = k - 1 if off < 0 else k + 1
-        if 0 <= j < len(poses):
-            out.append(interpolate_pose(poses[k], poses[j], abs(off)))
-        else:
-            out.append(poses[k])
-    return out
+    return [interpolate_pose(poses[k], poses[k - 1], s) for s in np.linspace(0.0, min(exposure, 1.0), samples)]
+
+
+def mid_exposure_pose(poses, k, exposure):
+    """The camera at the middle of frame k's exposure: its ground-truth pose."""
+    if exposure <= 0 or k == 0:
+        return poses[k]
+    return interpolate_pose(poses[k], poses[k - 1], min(exposure, 1.0) / 2)

@@ -61,3 +61,35 @@ def fake_primservo(tmp_path):
     p.write_text(FAKE.format(python=sys.executable))
     p.chmod(0o755)
     return p
+
+
+# Tests marked `issue8_tracker` need the trackers of issue 8 (prediction, gating, partial
+# views) and fail on the tracker before it; they are expected failures until it is merged.
+# The one line to remove then:
+ISSUE8_TRACKER_PENDING = True
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if ISSUE8_TRACKER_PENDING and item.get_closest_marker("issue8_tracker"):
+            item.add_marker(pytest.mark.xfail(reason="needs issue 8 tracker prediction", strict=False))
+
+
+def tracker_override():
+    """Tracker keys merged into the tasks of the footage tests, from $PRIMSERVO_TRACKER
+    (JSON, e.g. '{"range": 35}'): to check the harness side with today's tracker."""
+    import json
+    text = os.environ.get("PRIMSERVO_TRACKER")
+    return json.loads(text) if text else {}
+
+
+HANDHELD = ("line", "cylinder", "sphere")
+
+
+@pytest.fixture(scope="session")
+def handheld_sequences(tmp_path_factory):
+    """The three shipped hand-held specs generated once per session: {name: folder}."""
+    from primservo_harness.generate import generate
+    base = tmp_path_factory.mktemp("handheld")
+    specs = REPO / "python" / "primservo_harness" / "specs"
+    return {n: generate(specs / f"handheld_{n}.yaml", base / n, workers=2)["out"] for n in HANDHELD}
