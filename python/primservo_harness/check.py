@@ -256,13 +256,25 @@ def evaluate(log, task, expect=None, returncode=0, stderr="", tol=None):
     return res
 
 
+def frame_numbers(log):
+    """The file number (or video index) of every log row: the log's ``frame`` column when it
+    has one, else summary.json's ``frames.first`` + ``frames.step`` × iteration, else the
+    iteration."""
+    if log.has("frame"):
+        return log.col("frame").astype(int)
+    frames = log.summary.get("frames") if isinstance(log.summary, dict) else None
+    if isinstance(frames, dict) and "first" in frames:
+        return int(frames["first"]) + int(frames.get("step", 1)) * log.iters
+    return log.iters
+
+
 def with_ground_truth(log, gt_csv, names):
     """Attach ground truth (a ``ground_truth.csv`` with a ``frame`` column and the features
     under their task names, one row per frame) to a `run` log as gt_* and cam_* columns. A
     row is matched by the log's ``frame`` column (the file's number) when it has one, else
     by its iteration; a row whose frame has no ground truth gets nan."""
     cols = L.read_log_csv(gt_csv)
-    key = log.col("frame").astype(int) if log.has("frame") else log.iters
+    key = frame_numbers(log)
     frames = cols["frame"].astype(int) if "frame" in cols else np.arange(len(next(iter(cols.values()))))
     where = {int(f): j for j, f in enumerate(frames)}
     idx = np.array([where.get(int(k), -1) for k in key])

@@ -1,6 +1,6 @@
 """``primservo-harness``: the command line of the harness (parsing only; logic lives in the modules).
 
-Subcommands: generate, check, plot, sweep, linkage. Known errors (bad files, bad config,
+Subcommands: generate, check, reference, compare-trackers, plot, sweep, linkage. Known errors (bad files, bad config,
 no executable) print one line and exit 2; failed checks exit 1.
 """
 from __future__ import annotations
@@ -10,6 +10,7 @@ import json
 import sys
 
 from .logs import LogError
+from .realref import ReferenceFitError
 from .runner import HarnessError
 from .taskfile import TaskError
 
@@ -27,6 +28,14 @@ def _check(a):
     print(f"run: {run_dir}")
     print(format_table(results))
     return 0 if all(r.passed for r in results) else 1
+
+
+def _reference(a):
+    from .realref import make_reference, read_frames
+    from .taskfile import load_task
+    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out)
+    print(f"{a.out}: {len(rows)} frames ({rows[0]['frame']}-{rows[-1]['frame']})")
+    return 0
 
 
 def _plot(a):
@@ -87,6 +96,14 @@ def build_parser():
     c.add_argument("--existing", action="store_true", help="check the logs already in --out, do not run")
     c.set_defaults(func=_check)
 
+    r = sub.add_parser("reference", help="ground truth of a real sequence by an independent OpenCV fit")
+    r.add_argument("task", help="task with one line or ellipse and its init points in the first frame")
+    r.add_argument("--images", required=True, help="numbered pattern, e.g. 'dir/image.%%04d.pgm'")
+    r.add_argument("--out", required=True, help="CSV to write")
+    r.add_argument("--first", type=int, default=None)
+    r.add_argument("--last", type=int, default=None)
+    r.set_defaults(func=_reference)
+
     p = sub.add_parser("plot", help="the paper's panels from a run folder")
     p.add_argument("run_dir")
     p.add_argument("--out", default=None, help="default RUN_DIR/plots")
@@ -113,7 +130,7 @@ def main(argv=None):
     a = build_parser().parse_args(argv)
     try:
         return a.func(a)
-    except (TaskError, LogError, HarnessError, FileNotFoundError) as exc:
+    except (TaskError, LogError, HarnessError, FileNotFoundError, ReferenceFitError) as exc:
         print(f"primservo-harness {a.cmd}: error: {exc}", file=sys.stderr)
         return 2
 

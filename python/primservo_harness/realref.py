@@ -1,0 +1,251 @@
+"""Ground truth of real sequences, made with OpenCV alone (no ViSP, no primservo code).
+
+``primservo-harness reference TASK.yaml --images PATTERN --out REF.csv`` writes one row per
+frame of the sequence. Both primitives are segmented the same way: an Otsu threshold of the
+lightly smoothed frame, then the bright connected component the task's init points touch
+in the first frame and, in later frames, the one that overlaps most the previous frame's
+(so a second bright object appearing elsewhere is never taken). Its contour points within
+``BORDER`` px of the image border are dropped (they are the border, not the object); the
+others are refined to sub-pixel along the contour normal (the crossing of the mean of the
+grey levels on the two sides, :func:`refine_along_normals`). Then:
+
+- a line (``type: line``): a Huber-robust fit (``cv2.fitLine``) of the refined points of the
+  longest straight run of the contour, written as the task's features ``rho, theta``
+  (normalised, x cos θ + y sin θ = ρ, θ on the branch of the init) and in pixels
+  (``rho_px, theta_deg``), with ``visible_px`` the fitted segment's length in the image;
+- an ellipse (``type: ellipse``): ``cv2.fitEllipse`` of the refined points, written as the
+  task's features ``x, y, n20, n11, n02`` (ViSP's vpFeatureEllipse: centre and centred
+  second moments over the area, normalised) and in pixels (``u, v, a, b, angle_deg``), with
+  ``visible`` the fraction of the fitted ellipse inside the image.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+BORDER = 3          # px: contour points this close to the border are the border's
+PROFILE_HALF = 7    # px sampled on each side of a contour point along its normal
+
+
+class ReferenceFitError(ValueError):
+    """A frame where the reference cannot be made (no object, too few points)."""
+
+
+def segment(img, seed_mask=None, previous=None):
+    """Bright component of the Otsu-thresholded frame: the one that ``seed_mask`` (bool image,
+    e.g. around the init points) touches most, else the one overlapping ``previous`` most."""
+    smooth = cv2.GaussianBlur(img, (0, 0), 1.0)
+    _, bw = cv2.threshold(smooth, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    n, labels = cv2.connectedComponents(bw)
+    ref = seed_mask if seed_mask is not None else previous
+    if ref is None:
+        raise ReferenceFitError("no seed for the segmentation")
+    counts = np.bincount(labels[ref], minlength=n)
+    counts[0] = 0
+    best = int(np.argmax(counts))
+    if counts[best] == 0:
+        raise ReferenceFitError("no bright component at the seed")
+    return labels == best
+
+
+def contour_points(mask):
+    """(N, 2) float contour points of the mask's outer boundary away from the image border."""
+    cs, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    pts = max(cs, key=len)[:, 0, :].astype(float)
+    h, w = mask.shape
+    keep = (pts[:, 0] >= BORDER) & (pts[:, 0] <= w - 1 - BORDER) & (pts[:, 1] >= BORDER) & (pts[:, 1] <= h - 1 - BORDER)
+    return pts[keep]
+
+
+def refine_along_normals(img, pts, normals):
+    """Sub-pixel edge points: along each unit normal (pointing from the bright side to the
+    dark side), the place where the bilinear grey profile crosses the mean of its two ends'
+    levels (the median of the first and last three samples). Points whose profile has no
+    single crossing are dropped."""
+    f = img.astype(np.float32)
+    t = np.arange(-PROFILE_HALF, PROFILE_HALF + 1, dtype=np.float32)
+    su = (pts[:, 0:1] + t[None] * normals[:, 0:1]).astype(np.float32)
+    sv = (pts[:, 1:2] + t[None] * normals[:, 1:2]).astype(np.float32)
+    prof = cv2.remap(f, su, sv, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    hi, lo = np.median(prof[:, :3], axis=1), np.median(prof[:, -3:], axis=1)
+    mid = 0.5 * (hi + lo)
+    out = []
+    for i in range(len(pts)):
+        if hi[i] - lo[i] < 20:
+            continue
+        below = prof[i] < mid[i]
+        j = np.nonzero(below[1:] & ~below[:-1])[0]
+        if len(j) != 1:
+            continue
+        j = j[0]
+        a, b = prof[i, j], prof[i, j + 1]
+        s = t[j] + (a - mid[i]) / (a - b)
+        out.append(pts[i] + s * normals[i])
+    return np.array(out).reshape(-1, 2)
+
+
+def _line_normal_towards_dark(mask, p, n):
+    """Flip the normal n so that it points out of the bright mask at point p."""
+    q = np.round(p + 3 * n).astype(int)
+    h, w = mask.shape
+    q = np.clip(q, [0, 0], [w - 1, h - 1])
+    return -n if mask[q[1], q[0]] else n
+
+
+def straight_run(pts, tol=1.5):
+    """The points of the longest straight part of a contour: RANSAC-like search over pairs
+    of points, the line with the most points within ``tol`` px."""
+    rng = np.random.default_rng(0)
+    best = None
+    for _ in range(300):
+        i, j = rng.choice(len(pts), 2, replace=False)
+        d = pts[j] - pts[i]
+        if np.hypot(*d) < 20:
+            continue
+        n = np.array([-d[1], d[0]]) / np.hypot(*d)
+        inl = np.abs((pts - pts[i]) @ n) < tol
+        if best is None or inl.sum() > best.sum():
+            best = inl
+    if best is None or best.sum() < 10:
+        raise ReferenceFitError("no straight edge on the contour")
+    return pts[best]
+
+
+def fit_line(img, mask):
+    """(point, unit direction, length) in pixels of the straight edge of the mask."""
+    pts = straight_run(contour_points(mask))
+    vx, vy, x0, y0 = cv2.fitLine(pts.astype(np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
+    d = np.array([vx, vy], float)
+    n = _line_normal_towards_dark(mask, np.array([x0, y0]), np.array([-d[1], d[0]]))
+    refined = refine_along_normals(img, pts, np.repeat(n[None], len(pts), 0))
+    if len(refined) < 10:
+        raise ReferenceFitError("too few sub-pixel edge points on the line")
+    vx, vy, x0, y0 = cv2.fitLine(refined.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
+    d = np.array([vx, vy], float)
+    along = (refined - [x0, y0]) @ d
+    return np.array([x0, y0], float), d, float(along.max() - along.min())
+
+
+def fit_ellipse(img, mask):
+    """((u, v), (a, b) semi-axes, angle of a in degrees, image coordinates) of the mask's contour."""
+    pts = contour_points(mask)
+    if len(pts) < 20:
+        raise ReferenceFitError("too few contour points off the border for an ellipse")
+    (cu, cv_), _, _ = cv2.fitEllipse(pts.astype(np.float32))
+    normals = pts - [cu, cv_]
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    refined = refine_along_normals(img, pts, normals)
+    if len(refined) < 20:
+        raise ReferenceFitError("too few sub-pixel points for an ellipse")
+    (cu, cv_), (w, h), ang = cv2.fitEllipse(refined.astype(np.float32))
+    return (cu, cv_), (w / 2, h / 2), ang
+
+
+def ellipse_features(centre, axes, angle_deg, cam):
+    """ViSP's (x, y, n20, n11, n02) of an image ellipse: centre and μ_ij / area, normalised
+    (for semi-axes a, b at angle φ: μ20/area = (a² cos²φ + b² sin²φ)/4, μ11/area =
+    (a² − b²) sinφ cosφ / 4, μ02/area = (a² sin²φ + b² cos²φ)/4)."""
+    (u, v), (a, b), phi = centre, axes, np.radians(angle_deg)
+    c, s = np.cos(phi), np.sin(phi)
+    m20 = (a * a * c * c + b * b * s * s) / 4
+    m11 = (a * a - b * b) * s * c / 4
+    m02 = (a * a * s * s + b * b * c * c) / 4
+    return np.array([(u - cam.u0) / cam.px, (v - cam.v0) / cam.py,
+                     m20 / cam.px ** 2, m11 / (cam.px * cam.py), m02 / cam.py ** 2])
+
+
+def line_features(point, direction, cam, theta_ref=None):
+    """(ρ, θ) normalised of the pixel line through ``point`` along ``direction``, on the
+    branch nearest θ_ref."""
+    p = np.array([(point[0] - cam.u0) / cam.px, (point[1] - cam.v0) / cam.py])
+    d = np.array([direction[0] / cam.px, direction[1] / cam.py])
+    n = np.array([d[1], -d[0]]) / np.hypot(*d)
+    theta = np.arctan2(n[1], n[0])
+    rho = float(p @ n)
+    if theta_ref is not None and abs((theta - theta_ref + np.pi) % (2 * np.pi) - np.pi) > np.pi / 2:
+        rho, theta = -rho, theta + np.pi
+    if theta_ref is not None:
+        theta = theta_ref + ((theta - theta_ref + np.pi) % (2 * np.pi) - np.pi)
+    return rho, float(theta)
+
+
+def _visible_ellipse(centre, axes, angle_deg, w, h):
+    a = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+    phi = np.radians(angle_deg)
+    u = centre[0] + axes[0] * np.cos(a) * np.cos(phi) - axes[1] * np.sin(a) * np.sin(phi)
+    v = centre[1] + axes[0] * np.cos(a) * np.sin(phi) + axes[1] * np.sin(a) * np.cos(phi)
+    return float(((u >= 0) & (u <= w - 1) & (v >= 0) & (v <= h - 1)).mean())
+
+
+def seed_mask(shape, init, kind):
+    """Pixels that pick the object in the first frame: for an ellipse, the inside of the
+    polygon of its init points; for a line, the bright side next to its init segment is
+    chosen by :func:`segment` from a thin band around the segment."""
+    m = np.zeros(shape, np.uint8)
+    pts = np.round(np.asarray(init, float)).astype(np.int32)
+    if kind == "ellipse":
+        cv2.fillPoly(m, [cv2.convexHull(pts)], 1)
+    else:
+        cv2.line(m, tuple(pts[0]), tuple(pts[1]), 1, thickness=9)
+    return m.astype(bool)
+
+
+def make_reference(task, frames, out_csv):
+    """Write the reference CSV of a sequence (``frames``: [(number, grey image)]) for the
+    task's only primitive (a line or an ellipse with init points); returns the rows."""
+    prim = task.raw["scene"][0]
+    kind = prim["type"]
+    if kind not in ("line", "ellipse") or not isinstance(prim.get("init"), list):
+        raise ReferenceFitError("the task's scene[0] must be a line or an ellipse with init points")
+    cam = task.camera
+    rows, previous, theta_ref = [], None, None
+    for k, (number, img) in enumerate(frames):
+        h, w = img.shape
+        mask = segment(img, seed_mask(img.shape, prim["init"], kind) if k == 0 else None, previous)
+        previous = mask
+        if kind == "line":
+            p, d, length = fit_line(img, mask)
+            if theta_ref is None:
+                a, b = np.asarray(prim["init"], float)
+                theta_ref = line_features(a, b - a, cam)[1]
+            rho, theta = line_features(p, d, cam, theta_ref)
+            theta_ref = theta
+            rows.append({"frame": number, "rho": rho, "theta": theta,
+                         "rho_px": rho * cam.px, "theta_deg": np.degrees(theta), "visible_px": length,
+                         "u": p[0], "v": p[1]})
+        else:
+            c, ax, ang = fit_ellipse(img, mask)
+            s = ellipse_features(c, ax, ang, cam)
+            rows.append({"frame": number, **dict(zip(("x", "y", "n20", "n11", "n02"), s)),
+                         "u": c[0], "v": c[1], "a": ax[0], "b": ax[1], "angle_deg": ang,
+                         "visible": _visible_ellipse(c, ax, ang, w, h)})
+    out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    with open(out_csv, "w", newline="") as fh:
+        wr = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        wr.writeheader()
+        for r in rows:
+            wr.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
+    return rows
+
+
+def read_frames(pattern, first=None, last=None):
+    """[(number, grey image)] of a numbered image pattern (``image.%04d.pgm``)."""
+    out, k = [], (first if first is not None else 0)
+    misses = 0
+    while last is None or k <= last:
+        p = Path(pattern % k)
+        if p.exists():
+            out.append((k, cv2.imread(str(p), cv2.IMREAD_GRAYSCALE)))
+            misses = 0
+        elif out or misses > 2:
+            break
+        else:
+            misses += 1
+        k += 1
+    if not out:
+        raise ReferenceFitError(f"{pattern}: no image found")
+    return out

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Remakes data/reference/real_*.csv: the ground truth of the two real sequences of Debian's
+# visp-images-data, by the harness's OpenCV fit (python/primservo_harness/realref.py),
+# independent of ViSP and of primservo's trackers.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+IMAGES=/usr/share/visp-images-data/ViSP-images
+H=.venv/bin/primservo-harness
+$H reference data/tasks/real_line.yaml --images "$IMAGES/line/image.%04d.pgm" --out data/reference/real_line.csv
+$H reference data/tasks/real_ellipse.yaml --images "$IMAGES/ellipse-1/image.%04d.pgm" --out data/reference/real_ellipse.csv

@@ -1,0 +1,90 @@
+"""The ground-truth maker of real sequences (OpenCV only) against the harness's exact
+geometry: frames rendered by the harness, with noise, an object cut by the image border
+and a second bright object coming in."""
+import numpy as np
+import pytest
+
+from primservo_harness import realref as R
+from primservo_harness import render as Rd
+from primservo_harness import taskfile as tf
+from primservo_harness.oracle import features as F
+from primservo_harness.oracle import scene as S
+from primservo_harness.oracle import se3
+
+CAM = tf.Camera(px=600, py=600, u0=182.5, v0=128, width=365, height=256)
+EDGE = {"point": [0.0, 0, 0], "direction": [0.6, 1, 0]}
+
+
+def board(point, width, grey=210):
+    return {"type": "board", "edge": {"point": point, "direction": EDGE["direction"]}, "across": [-1, 0, 0],
+            "size": [1.0, width], "grey": grey}
+
+
+def render(props, scene=(), pose=(0, 0, 1, 0, 0, 0), noise=2.0, frame=0):
+    st = Rd.RenderSettings.from_dict({"props": props, "ambient": 1.0, "background": 40, "noise_sigma": noise,
+                                      "blur_sigma": 0.7, "seed": 4})
+    return Rd.render(list(scene), se3.pose_to_matrix(pose), CAM, st, frame)
+
+
+def line_task(init):
+    return tf.task_from_dict({"camera": CAM.as_dict(), "scene": [{"type": "line", "init": init}]})
+
+
+def init_on_line(rho, theta, vs):
+    return [[float(CAM.u0 + CAM.px * (rho - (v - CAM.v0) / CAM.py * np.sin(theta)) / np.cos(theta)), float(v)] for v in vs]
+
+
+def test_line_reference_matches_the_exact_edge_and_ignores_a_bar_coming_in(tmp_path):
+    line = tf._normalise_primitive({"type": "line", **EDGE}, 0)
+    poses = [(0, 0, 1, 0, 0, 0), (0.02, 0, 1, 0, 0, 0), (0.05, 0.01, 1.05, 0, 0, 0)]
+    frames = []
+    for k, pose in enumerate(poses):
+        props = [board(EDGE["point"], 0.6)]
+        if k == 2:   # a brighter, longer bar appears 70 px to the right
+            props.append(board([0.2, 0, 0], 0.04, grey=240))
+        frames.append((k + 1, render(props, pose=pose, frame=k)))
+    rho0, th0 = S.scene_features([line], se3.pose_to_matrix(poses[0]))
+    task = line_task(init_on_line(rho0, th0, (60, 200)))
+    rows = R.make_reference(task, frames, tmp_path / "ref.csv")
+    assert [r["frame"] for r in rows] == [1, 2, 3]
+    for r, pose in zip(rows, poses):
+        rho, th = F.align_line(*S.scene_features([line], se3.pose_to_matrix(pose)), r["rho"], r["theta"])
+        assert abs(r["rho"] - rho) * CAM.px < 0.1
+        assert abs(np.degrees(r["theta"] - th)) < 0.05
+    assert (tmp_path / "ref.csv").read_text().startswith("frame,rho,theta,")
+
+
+@pytest.mark.parametrize("centre", [[0.05, 0.0, 0.5], [0.13, 0.03, 0.5]])  # whole, then cut by the right border
+def test_ellipse_reference_matches_the_sphere_image_even_cut_by_the_border(tmp_path, centre):
+    sphere = tf._normalise_primitive({"type": "sphere", "center": centre, "radius": 0.06}, 0)
+    img = render([], scene=[sphere], pose=(0, 0, 0, 0, 0, 0))
+    exact = F.sphere_ellipse_nij(np.array(centre), 0.06)   # x, y, n20, n11, n02 (μ/area)
+    u, v = CAM.to_pixels(exact[0], exact[1])
+    R_px = np.sqrt(exact[2] * 4) * CAM.px
+    init = [[float(u + 0.9 * R_px * np.cos(a)), float(v + 0.9 * R_px * np.sin(a))] for a in np.radians([100, 150, 200, 250, 300])]
+    task = tf.task_from_dict({"camera": CAM.as_dict(), "scene": [{"type": "ellipse", "init": init}]})
+    row = R.make_reference(task, [(1, img)], tmp_path / "ref.csv")[0]
+    assert np.hypot(row["x"] - exact[0], row["y"] - exact[1]) * CAM.px < 0.3
+    for key, want in zip(("n20", "n11", "n02"), exact[2:]):
+        assert abs(row[key] - want) < 0.02 * exact[2]
+    if centre[0] > 0.1:
+        assert row["visible"] < 0.95   # really cut
+        assert row["visible"] > 0.5
+
+
+def test_ellipse_features_of_a_rotated_ellipse():
+    """μ_ij/area of an ellipse of semi-axes a, b at angle φ, against the sampled moments."""
+    cam = tf.Camera(px=1, py=1, u0=0, v0=0)
+    a, b, phi = 5.0, 2.0, np.radians(30)
+    s = R.ellipse_features((0, 0), (a, b), np.degrees(phi), cam)
+    rng = np.random.default_rng(1)
+    r, t = np.sqrt(rng.random(200000)), rng.random(200000) * 2 * np.pi
+    x0, y0 = a * r * np.cos(t), b * r * np.sin(t)
+    x, y = x0 * np.cos(phi) - y0 * np.sin(phi), x0 * np.sin(phi) + y0 * np.cos(phi)
+    np.testing.assert_allclose(s[2:], [np.mean(x * x), np.mean(x * y), np.mean(y * y)], atol=0.03)
+
+
+def test_no_bright_object_at_the_init_is_an_error(tmp_path):
+    img = render([board(EDGE["point"], 0.6)])
+    with pytest.raises(R.ReferenceFitError, match="no bright component"):
+        R.make_reference(line_task([[350, 240], [355, 250]]), [(1, img)], tmp_path / "ref.csv")
