@@ -13,6 +13,7 @@ APT_PACKAGES=(
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json, linkage --json
   libgtest-dev         # C++ tests
+  visp-images-data     # real sequences (ViSP-images/line, ellipse-1) of the footage tests
   python3-venv python3-pip
 )
 

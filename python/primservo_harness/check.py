@@ -206,11 +206,12 @@ def paper_sphere(log, task):
 def tracking(log, task, tol=None):
     """Tracked features against the ground truth, whatever the primitives, over the tracked
     rows: lines within 0.5 px in ρ and 0.2° in θ, sphere centres within 0.5 px and μ within
-    2 %, ellipse centres within 1 px (``tol`` overrides: keys line_px, line_deg, centre_px);
+    2 %, ellipse centres within 1 px (``tol`` overrides: keys line_px, line_deg, sphere_px,
+    ellipse_px, mu_rel);
     and no tracked row on the wrong object."""
     if log.gt is None:
         return [Result("tracked vs ground truth", "gt_* columns", "absent", False)]
-    tol = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 0.5, "ellipse_px": 1.0, **(tol or {})}
+    tol = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 0.5, "ellipse_px": 1.0, "mu_rel": 0.02, **(tol or {})}
     px = task.camera.px
     names = task.feature_names()
     out = []
@@ -232,7 +233,8 @@ def tracking(log, task, tol=None):
         out.append(Result(f"tracking: {label}centre", f"< {bound:g} px", _fmt(dc, " px") + over(log), dc < bound))
         if is_sphere:
             dmu = float(np.nanmax(np.abs(s[:, i + 2] - gt[:, i + 2]) / np.abs(gt[:, i + 2])))
-            out.append(Result(f"tracking: {label}μ", "within 2 %", _fmt(100 * dmu, " %") + over(log), dmu < 0.02))
+            out.append(Result(f"tracking: {label}μ", f"within {100 * tol['mu_rel']:g} %", _fmt(100 * dmu, " %") + over(log),
+                              dmu < tol["mu_rel"]))
     out.append(wrong_object(log, names, px))
     return out
 

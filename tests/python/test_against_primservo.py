@@ -6,11 +6,15 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import TASKS
+from conftest import TASKS as ALL_TASKS
 from primservo_harness import taskfile as tf
 from primservo_harness.oracle import linkage as K
 from primservo_harness.oracle import scene as S
 from primservo_harness.runner import linkage_json
+
+
+# the oracle needs 3D geometry: tasks known only in the image (real sequences) are left out
+TASKS = [p for p in ALL_TASKS if "desired" in (tf.load_task(p).raw.get("pose") or {})]
 
 
 def oracle_linkage(path):

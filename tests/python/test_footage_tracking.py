@@ -1,0 +1,92 @@
+"""`primservo run` with its DEFAULT tracker settings on fast footage: the harness's hand-held
+sequences and the real sequences of Debian's visp-images-data, checked by `check --mode
+run` against ground truth the harness makes itself. Every frame must be tracked, with no
+loss and no re-initialisation, lines within 0.5 px and 0.2°, ellipse and sphere centres
+within 1 px, no row on another object (issue 8). Marked `issue8_tracker` (conftest.py).
+
+$PRIMSERVO_TRACKER='{"range": 35}' merges tracker keys into the tasks, to check the harness
+side of these tests with the tracker as it was before issue 8."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import HANDHELD, REPO, tracker_override
+from primservo_harness import check as C
+from primservo_harness import logs as L
+from primservo_harness import realref
+from primservo_harness import taskfile as tf
+
+VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
+REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50)}
+TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
+
+
+def task_with_override(path, out):
+    """The task itself, or a copy beside ``out`` with $PRIMSERVO_TRACKER's keys merged in."""
+    over = tracker_override()
+    if not over:
+        return Path(path)
+    raw = yaml.safe_load(Path(path).read_text())
+    raw["tracker"] = {**(raw.get("tracker") or {}), **over}
+    Path(out).mkdir(parents=True, exist_ok=True)
+    return tf.write_task(raw, Path(out) / Path(path).name)
+
+
+def assert_every_frame_tracked(results, run_dir, frames):
+    table = C.format_table(results)
+    assert all(r.passed for r in results), table
+    log = L.read_run(run_dir)
+    assert len(log) == frames and np.all(log.col("tracked") == 1), table
+
+
+def need_visp_images(sub):
+    if not (VISP_IMAGES / sub).is_dir():
+        pytest.skip(f"{VISP_IMAGES / sub} is missing: install Debian's visp-images-data "
+                    "(scripts/setup.sh does: apt-get install visp-images-data)")
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("name", HANDHELD)
+def test_handheld_sequences_are_tracked_with_default_settings(primservo_exe, handheld_sequences, tmp_path, name):
+    seq = handheld_sequences[name]
+    task = task_with_override(seq / "task.yaml", tmp_path)
+    frames = len(list(seq.glob("image.*.png")))
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
+                           seq / "ground_truth.csv", tol=TOL)
+    assert_every_frame_tracked(res, run_dir, frames)
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("kind", sorted(REAL))
+def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_path, kind):
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / sub / "image.%04d.pgm",
+                           REPO / "data" / "reference" / f"{task_name}.csv", tol=TOL)
+    assert_every_frame_tracked(res, run_dir, frames)
+
+
+@pytest.mark.parametrize("kind", sorted(REAL))
+def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
+    """data/reference/*.csv are reproducible from the images by `primservo-harness reference`."""
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    task = tf.load_task(REPO / "data" / "tasks" / f"{task_name}.yaml")
+    rows = realref.make_reference(task, realref.read_frames(str(VISP_IMAGES / sub / "image.%04d.pgm")), tmp_path / "r.csv")
+    shipped = L.read_log_csv(REPO / "data" / "reference" / f"{task_name}.csv")
+    assert len(rows) == frames and list(shipped["frame"].astype(int)) == list(range(1, frames + 1))
+    for key in task.feature_names():
+        np.testing.assert_allclose([r[key] for r in rows], shipped[key], rtol=0, atol=1e-8)
+
+
+def test_real_reference_sees_the_fast_motion_and_partial_views():
+    """What makes these sequences hard, read from the reference: the line moves up to 16 px
+    a frame and its visible length falls under 60 px; the ellipse centre moves up to 26 px a
+    frame with never more than three quarters of its contour in the image."""
+    line = L.read_log_csv(REPO / "data" / "reference" / "real_line.csv")
+    assert np.abs(np.diff(line["rho_px"])).max() > 15 and line["visible_px"].min() < 60
+    ell = L.read_log_csv(REPO / "data" / "reference" / "real_ellipse.csv")
+    assert np.hypot(np.diff(ell["u"]), np.diff(ell["v"])).max() > 25 and ell["visible"].max() < 0.75
