@@ -19,6 +19,7 @@ add_compile_options(-Wall -Wextra -Wno-deprecated-copy)
 
 add_subdirectory(visp_ext)
 add_subdirectory(app)
+add_subdirectory(tools)
 
 option(PRIMSERVO_BUILD_TESTS "Build the C++ tests" ON)
 if(PRIMSERVO_BUILD_TESTS)

@@ -38,6 +38,17 @@ def _reference(a):
     return 0
 
 
+def _compare(a):
+    from pathlib import Path
+    from .compare import compare, format_markdown
+    table = format_markdown(compare(a.out, a.primservo, a.bare))
+    Path(a.out).mkdir(parents=True, exist_ok=True)
+    (Path(a.out) / "compare.md").write_text(table + "\n")
+    print(table)
+    print("errors: median / max over the tracked frames")
+    return 0
+
+
 def _plot(a):
     from .plot import plot_run
     paths, _, _ = plot_run(a.run_dir, a.out, a.task)
@@ -103,6 +114,12 @@ def build_parser():
     r.add_argument("--first", type=int, default=None)
     r.add_argument("--last", type=int, default=None)
     r.set_defaults(func=_reference)
+
+    m = sub.add_parser("compare-trackers", help="primservo run (defaults) against bare ViSP moving edges on fast footage")
+    m.add_argument("--out", default="out/compare", help="sequences, runs and compare.md (default out/compare)")
+    m.add_argument("--primservo", default=None)
+    m.add_argument("--bare", default=None, help="bare_me_track (default $BARE_ME_TRACK, then build/tools/bare_me_track)")
+    m.set_defaults(func=_compare)
 
     p = sub.add_parser("plot", help="the paper's panels from a run folder")
     p.add_argument("run_dir")

@@ -1,7 +1,7 @@
 # Hand-held camera (25 Hz) in front of a straight edge: the image jumps 5-25 px a frame
 # and turns between legs, the edge leaves the view partly (top, bottom) and comes back, a
 # bright bar stands parallel to it 55-75 px away (a distractor), the background is
-# textured, the camera is integrated over a half-frame exposure (motion blur), noise 3.
+# textured, the camera is integrated over a 12 ms exposure at 25 Hz (motion blur: 0.3 of the frame motion), noise 3.
 name: handheld-line
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
 scene:
@@ -18,7 +18,7 @@ render:
   noise_sigma: 3.0
   blur_sigma: 0.5
   seed: 11
-  exposure: 0.5
+  exposure: 0.3
   exposure_samples: 5
   props:
     - {type: board, center: [0, 0, 0.8], normal: [0, 0, 1], axis: [1, 0, 0], size: [5, 5], grey: 95,

@@ -1,6 +1,6 @@
 # Hand-held camera (25 Hz) in front of a sphere near the right image border: the image
 # jumps 5-25 px a frame and turns between legs, the border cuts the sphere's ellipse and
-# lets it go again, textured background, half-frame exposure (motion blur), noise 3.
+# lets it go again, textured background, 12 ms exposure at 25 Hz (motion blur: 0.3 of the frame motion), noise 3.
 name: handheld-sphere
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
 scene:
@@ -17,7 +17,7 @@ render:
   noise_sigma: 3.0
   blur_sigma: 0.5
   seed: 13
-  exposure: 0.5
+  exposure: 0.3
   exposure_samples: 5
   props:
     - {type: board, center: [0, 0, 0.6], normal: [0, 0, 1], axis: [1, 0, 0], size: [4, 4], grey: 80,
