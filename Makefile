@@ -34,7 +34,7 @@ test-cpp:
 # pytest exits 5 when it collects no test: the project ships tests, so that
 # means something is broken (a moved folder, a bad pattern) and fails loudly.
 test-python:
-	@PRIMSERVO=$(abspath $(PRIMSERVO)) MPLBACKEND=Agg $(VENV)/bin/python -m pytest -q tests/python; \
+	@PRIMSERVO=$(abspath $(PRIMSERVO)) BARE_ME_TRACK=$(abspath $(BUILD)/tools/bare_me_track) MPLBACKEND=Agg $(VENV)/bin/python -m pytest -q tests/python; \
 	status=$$?; \
 	if [ $$status -eq 5 ]; then echo "make: pytest collected no test in tests/python"; exit 1; fi; \
 	exit $$status

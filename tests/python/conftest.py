@@ -93,3 +93,15 @@ def handheld_sequences(tmp_path_factory):
     base = tmp_path_factory.mktemp("handheld")
     specs = REPO / "python" / "primservo_harness" / "specs"
     return {n: generate(specs / f"handheld_{n}.yaml", base / n, workers=2)["out"] for n in HANDHELD}
+
+
+@pytest.fixture(scope="session")
+def bare_exe():
+    """tools/bare_me_track from $BARE_ME_TRACK (the Makefile sets it): unset -> skip."""
+    path = os.environ.get("BARE_ME_TRACK")
+    if not path:
+        pytest.skip("BARE_ME_TRACK is not set (the Makefile sets it to build/tools/bare_me_track)")
+    p = Path(path)
+    if not (p.is_file() and os.access(p, os.X_OK)):
+        pytest.fail(f"BARE_ME_TRACK={path} is set but is not an executable file")
+    return p

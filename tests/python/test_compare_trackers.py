@@ -1,0 +1,68 @@
+"""compare-trackers: the bare-ViSP baseline tool and the table, on a short harness-generated
+sequence whose ground truth is exact."""
+import subprocess
+
+import numpy as np
+import pytest
+import yaml
+
+from primservo_harness import compare as M
+from primservo_harness.generate import generate
+
+SPEC = """
+name: slow-line
+camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
+scene:
+  - {type: line, point: [0, 0, 0], direction: [0.15, 1, 0]}
+pose: {desired: [0, 0, 1, 0, 0, 0], initial: [0, 0, 1, 0, 0, 0]}
+control: {lambda: 0.5, dt: 0.04}
+trajectory:
+  segments:
+    - {type: handheld, legs: [[4, 4, 0], [4, 4, 180]]}
+render:
+  noise_sigma: 2.0
+  seed: 3
+  props:
+    - {type: board, edge: {point: [0, 0, 0], direction: [0.15, 1, 0]}, across: [-1, 0, 0],
+       size: [0.5, 0.5], grey: 200, edge_of: 0}
+"""
+
+
+@pytest.fixture(scope="module")
+def slow_line(tmp_path_factory):
+    d = tmp_path_factory.mktemp("slow")
+    (d / "spec.yaml").write_text(SPEC)
+    out = generate(d / "spec.yaml", d / "seq", workers=1)["out"]
+    return M.Sequence("slow-line", out / "task.yaml", str(out / "image.%04d.png"), out / "ground_truth.csv", 9)
+
+
+def test_bare_tool_tracks_a_slow_line_to_its_ground_truth(bare_exe, slow_line):
+    row = M.bare_row(slow_line, bare_exe)
+    assert row.tracked == 9 and row.frames == 9 and row.wrong == 0
+    assert row.line_px[1] < 1.0 and row.line_deg[1] < 0.3     # ViSP's whole-pixel sites: not sub-pixel
+    assert np.isnan(row.centre_px[1])
+
+
+def test_bare_tool_rejects_bad_input(bare_exe, slow_line):
+    for args in (["line", "--images", slow_line.images, "--init", "1,2,3"],
+                 ["ellipse", "--images", slow_line.images, "--init", "1,2,3,4"],
+                 ["line", "--images", "/nonexistent/image.%04d.png", "--init", "1,2,3,4"]):
+        res = subprocess.run([str(bare_exe), *args], capture_output=True, text=True)
+        assert res.returncode == 2 and res.stderr.startswith("bare_me_track: error: --")
+        assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_primservo_row_on_the_same_sequence(primservo_exe, slow_line, tmp_path):
+    row = M.primservo_row(slow_line, primservo_exe, tmp_path / "run")
+    assert row.tracked == 9 and row.line_px[1] < 0.5 and row.line_deg[1] < 0.2
+
+
+def test_rows_count_tracked_frames_and_frames_on_another_object():
+    seq = M.Sequence("s", None, "", None, 5)
+    drho = np.array([0.1, 0.3, 20.0, np.nan, 0.2])
+    row = M._row_from_errors(seq, "t", [1, 1, 1, 0, 1], 5, drho, np.zeros(5), np.full(5, np.nan))
+    assert (row.tracked, row.wrong) == (4, 1)
+    assert row.line_px == (pytest.approx(0.25), 20.0)
+    table = M.format_markdown([row])
+    assert table.splitlines()[2] == "| s | t | 4/5 | 0.25 / 20.00 | 0.00 / 0.00 | – | 1 |"
+    assert all(line.count("|") == 8 for line in table.splitlines())
