@@ -1,6 +1,7 @@
 # Hand-held camera (25 Hz) in front of a cylinder 0.4 m long: the image jumps 5-25 px a
 # frame and turns between legs, the cylinder leaves the view partly (its ends, one side)
-# and comes back, textured background, 12 ms exposure at 25 Hz (motion blur: 0.3 of the frame motion), noise 3.
+# and comes back, textured background, 12 ms exposure at 25 Hz (motion blur: 0.3 of the
+# frame's motion), noise 3.
 name: handheld-cylinder
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
 scene:

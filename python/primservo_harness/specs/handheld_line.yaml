@@ -1,7 +1,8 @@
 # Hand-held camera (25 Hz) in front of a straight edge: the image jumps 5-25 px a frame
 # and turns between legs, the edge leaves the view partly (top, bottom) and comes back, a
-# bright bar stands parallel to it 55-75 px away (a distractor), the background is
-# textured, the camera is integrated over a 12 ms exposure at 25 Hz (motion blur: 0.3 of the frame motion), noise 3.
+# bright bar stands parallel to it 54-74 px away (a distractor), the background is
+# textured, the camera is integrated over a 12 ms exposure at 25 Hz (motion blur: 0.3 of
+# the frame's motion), noise 3.
 name: handheld-line
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
 scene:

@@ -1,6 +1,7 @@
 # Hand-held camera (25 Hz) in front of a sphere near the right image border: the image
 # jumps 5-25 px a frame and turns between legs, the border cuts the sphere's ellipse and
-# lets it go again, textured background, 12 ms exposure at 25 Hz (motion blur: 0.3 of the frame motion), noise 3.
+# lets it go again, textured background, 12 ms exposure at 25 Hz (motion blur: 0.3 of the
+# frame's motion), noise 3.
 name: handheld-sphere
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
 scene:
