@@ -79,7 +79,8 @@ def board(p, key):
     if not isinstance(p, dict) or p.get("type") != "board":
         raise TaskError(f"{key}.type: expected 'board'")
     size = p.get("size")
-    if not (isinstance(size, (list, tuple)) and len(size) == 2 and all(float(s) > 0 for s in size)):
+    if not (isinstance(size, (list, tuple)) and len(size) == 2
+            and all(isinstance(s, (int, float)) and s > 0 for s in size)):
         raise TaskError(f"{key}.size: expected two positive lengths [a, b] in metres")
     a, b = float(size[0]), float(size[1])
     edge = None
