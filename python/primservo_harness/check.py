@@ -127,9 +127,10 @@ def wrong_object(log, names, px):
     far = (np.nan_to_num(drho) * px > WRONG_OBJECT_PX) | (np.degrees(np.nan_to_num(dth)) > WRONG_OBJECT_DEG) | \
           (np.nan_to_num(dc) * px > WRONG_OBJECT_PX)
     bad = np.nonzero(far & tracked_rows(log))[0]
-    listed = ", ".join(str(int(log.iters[k])) for k in bad[:8]) + (", ..." if len(bad) > 8 else "")
+    frames = frame_numbers(log)
+    listed = ", ".join(str(int(frames[k])) for k in bad[:8]) + (", ..." if len(bad) > 8 else "")
     return Result("tracked on the wrong object", f"0 rows (> {WRONG_OBJECT_PX:g} px)",
-                  f"{len(bad)} rows" + (f" (it. {listed})" if len(bad) else ""), len(bad) == 0)
+                  f"{len(bad)} rows" + (f" (frames {listed})" if len(bad) else ""), len(bad) == 0)
 
 
 def first_below(err, iters, bound):

@@ -64,7 +64,10 @@ def test_rows_tracked_on_another_object_are_flagged(tmp_path):
     edit_log(run, elsewhere)
     res = by_name(C.evaluate(L.read_run(run), task))
     wrong = res["tracked on the wrong object"]
-    assert not wrong.passed and wrong.measured == "3 rows (it. 30, 31, 32)"
+    assert not wrong.passed and wrong.measured == "3 rows (frames 30, 31, 32)"
+    edit_summary(run, frames={"first": 5, "last": 44, "step": 1})   # files 5..44: frame = 5 + iteration
+    assert by_name(C.evaluate(L.read_run(run), task))["tracked on the wrong object"].measured == \
+        "3 rows (frames 35, 36, 37)"
     assert not res["tracking: centre"].passed
 
 
@@ -72,7 +75,7 @@ def test_line_rows_on_another_edge_are_flagged(tmp_path):
     task, run = oracle_run("paper_cylinder", tmp_path / "run", iterations=30)
     edit_log(run, lambda r: {**r, "s_0": str(float(r["gt_0"]) + 60.0 / 800)} if int(r["iter"]) == 7 else r)
     res = by_name(C.evaluate(L.read_run(run), task, "tracking"))
-    assert res["tracked on the wrong object"].measured == "1 rows (it. 7)"
+    assert res["tracked on the wrong object"].measured == "1 rows (frames 7)"
     assert not res["tracking: max |Δρ|"].passed and res["tracking: max |Δθ|"].passed
 
 
