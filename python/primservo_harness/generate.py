@@ -6,7 +6,9 @@ SPEC keys::
                                          # `camera:`, `scene:`, `pose:`... keys
     trajectory: {...}                    # see primservo_harness.trajectory
     render: {noise_sigma: 2, blur_sigma: 0.6, light_gradient: 40, background: 60,
-             albedo: 200, seed: 1, occluder: {rect: [u0, v0, u1, v1], grey: 30, frames: [a, b]}}
+             albedo: 200, seed: 1, occluder: {rect: [u0, v0, u1, v1], grey: 30, frames: [a, b]},
+             exposure: 0.3, exposure_samples: 5,      # motion blur (trajectory.exposure_poses)
+             props: [{type: board, ...}]}             # drawn, not tracked (primservo_harness.props)
     desired: [0, 0, 1, 0, 0, 0]          # desired pose of the written task (default: the task's)
 
 Writes ``image.%04d.png`` (frame 0 first), ``mask.%04d.png`` (which pixels show which
