@@ -174,13 +174,16 @@ int main(int argc, char **argv) {
   block_bare->setDesiredFromPose(*task.cdMo);
   const auto base_names = block_ours->names();
 
+  // No motion filter: the tracker alone, searching where the primitive was (as bare ViSP does).
+  TrackGuide guide;
+  guide.range = unsigned(task.tracker.range);
   std::vector<double> t_ours, t_bare;
   Errors e_ours, e_bare;
   size_t tracked = 0;
   for (size_t k = 1; k < frames.size(); ++k) {  // interleaved, frame by frame
     double t0 = cpuMicroseconds();
     try {
-      ours->track(frames[k]);
+      ours->track(frames[k], guide);
     } catch (const TrackingLost &lost) {
       std::fprintf(stderr, "bench_tracking: primservo lost the %s at frame %zu: %s\n", is_sphere ? "sphere" : "cylinder", k,
                    lost.what());
@@ -208,6 +211,6 @@ int main(int argc, char **argv) {
   stats("primservo", t_ours, e_ours);
   std::printf(", ");
   stats("visp", t_bare, e_bare);
-  std::printf(", \"ratio\": %.3f}\n", median(t_ours) / median(t_bare));
+  std::printf(", \"ratio\": %.3f, \"primservo_restarts\": %u}\n", median(t_ours) / median(t_bare), ours->restarts());
   return 0;
 }
