@@ -23,6 +23,9 @@
 namespace primservo {
 namespace {
 
+constexpr double kWeakSiteFraction = 0.4;  // of the median site strength: weaker sites are not this edge
+constexpr double kOutlierPx = 2.0;  // a refined site farther than this (and 3 robust sigmas) from the fit is dropped
+
 vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
   // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
   const double x = l.rho * std::cos(l.theta) - t * std::sin(l.theta), y = l.rho * std::sin(l.theta) + t * std::cos(l.theta);
@@ -59,6 +62,8 @@ class LinesTracker : public PrimitiveTracker {
 
   void track(const vpImage<unsigned char> &I, const TrackGuide &guide) override {
     const ImageMeasurement before = measurement_;
+    visible_px_.resize(count_);
+    residuals_.resize(count_);
     for (size_t k = 0; k < lines_.size(); ++k) {
       const ImageLine predicted =
           guide.predicted && guide.predicted->lines.size() == count_ ? guide.predicted->lines[k] : before.lines[k];
@@ -68,23 +73,40 @@ class LinesTracker : public PrimitiveTracker {
       if (!clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) ||
           vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
         throw TrackingLost("line " + std::to_string(k) + ": out of view");
-      const bool moved = std::max(pixelDistance(cam_, before.lines[k], segment[0]),
-                                  pixelDistance(cam_, before.lines[k], segment[1])) > kReplacePx;
-      try {
-        RangeFor range(me_, guide.range);
-        if (moved) moveSites(*lines_[k], before.lines[k], predicted);
-        lines_[k]->track(I);
-        if (lines_[k]->numberOfSignal() < kMinSites) throw TrackingLost("too few sites");
-      } catch (const std::exception &) {
-        // Once more from the prediction, wider: the motion was larger than the filter thought.
-        RangeFor range(me_, guide.retry_range);
-        start(I, k, segment[0], segment[1], "lost", guide.retry_range);
-      }
-      visible_px_.resize(count_);
       visible_px_[k] = vpImagePoint::distance(segment[0], segment[1]);
+      // Where to search, in turn, until a fit holds: around the prediction;
+      // around where the line was (the camera turned back: a constant-velocity
+      // prediction overshoots); around the prediction, as wide as allowed. The
+      // sites keep their contrast from frame to frame in all three (an edge of
+      // the opposite contrast is not taken for this one).
+      const struct {
+        const ImageLine *target;
+        unsigned range;
+      } attempts[] = {{&predicted, guide.range},
+                      {&before.lines[k], std::max(guide.range, static_cast<unsigned>(settings_.range) * 2)},
+                      {&predicted, guide.retry_range}};
+      const vpMeLine snapshot(*lines_[k]);
+      std::string failure;
+      bool held = false;
+      for (const auto &attempt : attempts) {
+        lines_[k] = std::make_unique<vpMeLine>(snapshot);
+        try {
+          RangeFor range(me_, attempt.range);
+          if (lineGap(before.lines[k], *attempt.target, segment) > kReplacePx)
+            moveSites(*lines_[k], before.lines[k], *attempt.target);
+          lines_[k]->track(I);
+          measureLine(I, k);
+          judgeLine(k);
+          held = true;
+          break;
+        } catch (const TrackingLost &lost) {
+          failure = lost.what();
+        } catch (const vpException &e) {
+          failure = "line " + std::to_string(k) + ": " + what(e);
+        }
+      }
+      if (!held) throw TrackingLost(failure);
     }
-    measure(I);
-    judge();
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
@@ -143,43 +165,70 @@ class LinesTracker : public PrimitiveTracker {
 
   /// A fit is kept while enough sites support it for the length in view and
   /// they lie on it: not a fraction of the sites the line started with.
-  void judge() const {
-    for (size_t k = 0; k < lines_.size(); ++k) {
-      const double expected = visible_px_[k] / settings_.sample_step;
-      const unsigned sites = lines_[k]->numberOfSignal();
-      if (sites < std::max<double>(kMinSites, settings_.min_site_fraction * expected))
-        throw TrackingLost("line " + std::to_string(k) + ": only " + std::to_string(sites) + " moving-edge sites on the " +
-                           std::to_string(static_cast<int>(visible_px_[k])) + " px in view (expected about " +
-                           std::to_string(static_cast<int>(expected)) + ")");
-      if (residuals_[k] > settings_.max_residual_px)
-        throw TrackingLost("line " + std::to_string(k) + ": the edge does not fit a line (median residual " +
-                           std::to_string(residuals_[k]) + " px)");
-    }
+  void judgeLine(size_t k) const {
+    const double expected = visible_px_[k] / settings_.sample_step;
+    const unsigned sites = lines_[k]->numberOfSignal();
+    if (sites < std::max<double>(kMinSites, settings_.min_site_fraction * expected))
+      throw TrackingLost("line " + std::to_string(k) + ": only " + std::to_string(sites) + " moving-edge sites on the " +
+                         std::to_string(static_cast<int>(visible_px_[k])) + " px in view (expected about " +
+                         std::to_string(static_cast<int>(expected)) + ")");
+    if (residuals_[k] > settings_.max_residual_px)
+      throw TrackingLost("line " + std::to_string(k) + ": the edge does not fit a line (median residual " +
+                         std::to_string(residuals_[k]) + " px)");
   }
 
-  /// ViSP's line, then its sites refined to sub-pixel and the line fitted again.
+  /// ViSP's lines, then their sites refined to sub-pixel and the lines fitted again.
   void measure(const vpImage<unsigned char> &I) {
-    measurement_.lines.clear();
-    residuals_.clear();
-    for (const auto &line : lines_) {
-      vpFeatureLine feature;
-      vpFeatureBuilder::create(feature, cam_, *line);
-      const ImageLine tracked{feature.getRho(), feature.getTheta()};
-      // The line's unit normal in pixels: (cos θ / px, sin θ / py), normalised.
-      double nu = std::cos(tracked.theta) / cam_.get_px(), nv = std::sin(tracked.theta) / cam_.get_py();
-      const double norm = std::hypot(nu, nv);
-      nu /= norm;
-      nv /= norm;
-      std::vector<vpImagePoint> edges;
-      for (const auto &site : goodSites(line->getMeList()))
-        if (auto refined = refineEdgePoint(I, site, nu, nv)) edges.push_back(*refined);
-      const auto fitted = fitLine(edges, cam_, tracked);
-      const ImageLine result = fitted ? *fitted : tracked;
-      std::vector<double> distances;
-      for (const auto &p : edges) distances.push_back(pixelDistance(cam_, result, p));
-      residuals_.push_back(median(distances));
-      measurement_.lines.push_back(result);
+    measurement_.lines.resize(lines_.size());
+    residuals_.resize(lines_.size());
+    for (size_t k = 0; k < lines_.size(); ++k) measureLine(I, k);
+  }
+
+  void measureLine(const vpImage<unsigned char> &I, size_t k) {
+    vpFeatureLine feature;
+    vpFeatureBuilder::create(feature, cam_, *lines_[k]);
+    const ImageLine tracked{feature.getRho(), feature.getTheta()};
+    // The line's unit normal in pixels: (cos θ / px, sin θ / py), normalised.
+    double nu = std::cos(tracked.theta) / cam_.get_px(), nv = std::sin(tracked.theta) / cam_.get_py();
+    const double norm = std::hypot(nu, nv);
+    nu /= norm;
+    nv /= norm;
+    // Sites much weaker than the line's typical edge are on something else
+    // (texture past the end of a limb): they go before the fit.
+    std::vector<double> strengths;
+    for (const auto &site : lines_[k]->getMeList())
+      if (site.getState() == vpMeSite::NO_SUPPRESSION) strengths.push_back(std::fabs(site.convlt));
+    const double weak = kWeakSiteFraction * median(strengths);
+    std::vector<vpImagePoint> edges;
+    std::vector<vpMeSite *> sources;
+    for (auto &site : lines_[k]->getMeList()) {
+      if (site.getState() != vpMeSite::NO_SUPPRESSION) continue;
+      if (std::fabs(site.convlt) < weak) {
+        site.setState(vpMeSite::M_ESTIMATOR);
+        continue;
+      }
+      if (auto refined = refineEdgePoint(I, vpImagePoint(site.get_ifloat(), site.get_jfloat()), nu, nv)) {
+        edges.push_back(*refined);
+        sources.push_back(&site);
+      }
     }
+    const auto fitted = fitLine(edges, cam_, tracked);
+    const ImageLine result = fitted ? *fitted : tracked;
+    std::vector<double> distances;
+    for (const auto &p : edges) distances.push_back(pixelDistance(cam_, result, p));
+    residuals_[k] = median(distances);
+    measurement_.lines[k] = result;
+    // Sites far off the fit (texture past the end of the edge, another edge)
+    // are dropped from ViSP's line: its extent then follows the edge itself.
+    const double limit = std::max(kOutlierPx, 3 * 1.4826 * residuals_[k]);
+    for (size_t i = 0; i < sources.size(); ++i)
+      if (distances[i] > limit) sources[i]->setState(vpMeSite::M_ESTIMATOR);
+  }
+
+  /// Largest distance (pixels) between two lines over the segment in view.
+  double lineGap(const ImageLine &from, const ImageLine &to, const std::array<vpImagePoint, 2> &segment) const {
+    const auto ends = projectOnLine(cam_, to, segment[0], segment[1]);
+    return std::max(pixelDistance(cam_, from, ends[0]), pixelDistance(cam_, from, ends[1]));
   }
 
   size_t count_;

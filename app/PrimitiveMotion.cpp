@@ -13,8 +13,8 @@ namespace {
 // Motion noise of a hand-held camera per frame (open loop), and what is left
 // of it when the camera's own motion is fed in (closed loop).
 constexpr double kMeasurementPx = 0.5, kMeasurementDeg = 0.2, kMeasurementMoment = 0.01;
-constexpr double kAccelerationPx[2] = {8.0, 2.0};       // px / frame², open, closed loop
-constexpr double kAccelerationDeg[2] = {1.5, 0.5};      // deg / frame²
+constexpr double kAccelerationPx[2] = {12.0, 2.0};       // px / frame², open, closed loop
+constexpr double kAccelerationDeg[2] = {3.0, 0.5};      // deg / frame²
 constexpr double kAccelerationMoment[2] = {0.04, 0.01}; // relative / frame²
 constexpr double kInitialRatePx[2] = {20.0, 2.0};       // px / frame
 constexpr double kInitialRateDeg[2] = {3.0, 0.5};

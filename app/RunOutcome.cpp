@@ -37,7 +37,12 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"reason", failure.empty() ? outcome.reason : failure},
           {"rank", session.linkage().rank},
           {"linkage", session.linkage().name},
-          {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}, {"iterations", task.control.iterations},
+          {"control", {{"lambda", task.control.adaptive_lambda
+                                      ? nlohmann::json{{"zero", (*task.control.adaptive_lambda)[0]},
+                                                       {"infinity", (*task.control.adaptive_lambda)[1]},
+                                                       {"slope", (*task.control.adaptive_lambda)[2]}}
+                                      : nlohmann::json(task.control.lambda)},
+                       {"dt", task.control.dt}, {"iterations", task.control.iterations},
                        {"target_motion_estimation", task.control.target_motion.has_value()}}},
           {"secondary", secondary}};
 }

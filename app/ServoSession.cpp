@@ -16,6 +16,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
   setDesiredFeatures(task, features_);
   features_.addTo(function_);
   function_.setLambda(task.control.lambda);
+  if (const auto &g = task.control.adaptive_lambda) function_.setAdaptiveGain(vpAdaptiveGain((*g)[0], (*g)[1], (*g)[2]));
   function_.setInteractionMode(task.control.interaction);
   if (task.control.W) {
     function_.setW(*task.control.W);

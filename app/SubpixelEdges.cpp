@@ -88,7 +88,9 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
   }
   std::vector<bool> keep(xy.size(), true);
   ImageLine line = reference;
-  for (int pass = 0; pass < 2; ++pass) {
+  // Fit, drop what lies far off the fit, fit again: until the kept set stays
+  // (a few passes: sites on texture beyond the end of an edge tilt the first fit).
+  for (int pass = 0; pass < 5; ++pass) {
     double mx = 0, my = 0, count = 0;
     for (size_t k = 0; k < xy.size(); ++k)
       if (keep[k]) mx += xy[k][0], my += xy[k][1], ++count;
@@ -105,12 +107,20 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
     const double direction = 0.5 * std::atan2(2 * sxy, sxx - syy);  // of the line
     line.theta = direction + M_PI / 2;
     line.rho = mx * std::cos(line.theta) + my * std::sin(line.theta);
-    if (pass == 1) break;
-    std::vector<double> residuals;
-    for (const auto &p : xy) residuals.push_back(std::fabs(p[0] * std::cos(line.theta) + p[1] * std::sin(line.theta) - line.rho));
+    std::vector<double> residuals, kept;
+    for (size_t k = 0; k < xy.size(); ++k) {
+      residuals.push_back(std::fabs(xy[k][0] * std::cos(line.theta) + xy[k][1] * std::sin(line.theta) - line.rho));
+      if (keep[k]) kept.push_back(residuals.back());
+    }
     // Drop sites more than 3 robust sigmas (and at least 0.5 px) off the line.
-    const double limit = std::max(3 * 1.4826 * median(residuals), 0.5 / cam.get_px());
-    for (size_t k = 0; k < xy.size(); ++k) keep[k] = residuals[k] <= limit;
+    const double limit = std::max(3 * 1.4826 * median(kept), 0.5 / cam.get_px());
+    bool changed = false;
+    for (size_t k = 0; k < xy.size(); ++k) {
+      const bool k_keep = residuals[k] <= limit;
+      changed = changed || k_keep != keep[k];
+      keep[k] = k_keep;
+    }
+    if (!changed) break;
   }
   alignLineToReference(line.rho, line.theta, reference.rho, reference.theta);
   return line;

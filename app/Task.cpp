@@ -272,7 +272,17 @@ ControlSpec readControl(const Reader &r) {
   ControlSpec c;
   if (!r.node().IsDefined()) return c;
   r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W", "target_motion"});
-  c.lambda = r.positive("lambda", c.lambda);
+  if (r.has("lambda") && r.node()["lambda"].IsMap()) {
+    // λ(‖e‖∞) of vpAdaptiveGain: λ(0) = zero, λ(∞) = infinity, λ'(0) = slope.
+    const Reader g = r.child("lambda");
+    g.onlyKeys({"zero", "infinity", "slope"});
+    const double zero = g.positive("zero"), infinity = g.positive("infinity"), slope = g.positive("slope");
+    if (!(infinity < zero)) g.fail("infinity", "must be below lambda.zero (the gain far from convergence is the lower one)");
+    c.adaptive_lambda = std::array<double, 3>{zero, infinity, slope};
+    c.lambda = zero;
+  } else {
+    c.lambda = r.positive("lambda", c.lambda);
+  }
   const std::string interaction = r.get<std::string>("interaction", "desired");
   if (interaction == "desired") c.interaction = InteractionMode::Desired;
   else if (interaction == "current") c.interaction = InteractionMode::Current;

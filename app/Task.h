@@ -3,6 +3,7 @@
 // camera, poses, control, secondary schedule, tracker and render settings).
 // The loop's per-iteration state lives elsewhere (Pinocchio's model/data split).
 
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,8 @@ struct CameraSpec {
 
 struct ControlSpec {
   double lambda = 0.5;
+  /// control.lambda: {zero, infinity, slope}: ViSP's adaptive gain λ(‖e‖∞) instead of a constant
+  std::optional<std::array<double, 3>> adaptive_lambda;
   InteractionMode interaction = InteractionMode::Desired;
   double dt = 0.04;  ///< s, the paper's 25 Hz
   int iterations = 300;
@@ -78,7 +81,7 @@ struct TrackerSpec {
   double max_jump_deg = 5;     ///< the same for line angles, degrees
   double gate_sigma = 4;       ///< innovation gate: refused beyond this many standard deviations of the prediction
   double min_site_fraction = 0.3;  ///< of the sites the visible extent should hold: fewer is a loss
-  double max_residual_px = 1.5;    ///< median distance of the refined sites to the fit beyond which it is a loss
+  double max_residual_px = 3.0;    ///< median distance of the refined sites to the fit beyond which it is a loss
   int redetect_frames = 10;        ///< run: frames to try re-detection near the prediction after a loss before exit 3
   double redetect_gate_px = 40;    ///< run: a re-detected primitive farther than this from the prediction is refused
 };

@@ -174,3 +174,24 @@ TEST(TaskFile, TargetMotionKeys) {
                                "pose: {desired: [0, 0, 0.5, 0, 0, 0]}\ntarget: {speed: 1}\n")),
             "target.speed");
 }
+
+TEST(TaskFile, AdaptiveLambdaIsReadAndChecked) {
+  const std::string base = "camera: {px: 800, py: 800, u0: 320, v0: 240}\nscene:\n  - {type: sphere, center: [0, 0, 0], radius: 0.02}\npose: {desired: [0, 0, 0.5, 0, 0, 0]}\n";
+  const Task task = parseTask(base + "control: {lambda: {zero: 4, infinity: 0.4, slope: 30}}\n", "t.yaml", ".");
+  ASSERT_TRUE(task.control.adaptive_lambda.has_value());
+  EXPECT_EQ((*task.control.adaptive_lambda)[0], 4);
+  EXPECT_EQ((*task.control.adaptive_lambda)[1], 0.4);
+  EXPECT_EQ((*task.control.adaptive_lambda)[2], 30);
+  try {
+    parseTask(base + "control: {lambda: {zero: 0.4, infinity: 4, slope: 30}}\n", "t.yaml", ".");
+    FAIL() << "a gain at infinity above the gain at zero must be refused";
+  } catch (const ConfigError &e) {
+    EXPECT_EQ(e.key(), "control.lambda.infinity");
+  }
+  try {
+    parseTask(base + "control: {lambda: {zero: 4, infinity: 0.4}}\n", "t.yaml", ".");
+    FAIL() << "a missing slope must be refused";
+  } catch (const ConfigError &e) {
+    EXPECT_EQ(e.key(), "control.lambda.slope");
+  }
+}

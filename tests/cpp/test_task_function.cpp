@@ -94,6 +94,28 @@ TEST(TaskFunction, MatchesVpServoWithoutSecondaryCost) {
   }
 }
 
+TEST(TaskFunction, AdaptiveGainMatchesVpServoWithTheSameGain) {
+  // λ(‖e‖∞) of vpAdaptiveGain, as vpServo applies it: low far from convergence.
+  const vpAdaptiveGain gain(4.0, 0.4, 30.0);
+  FourPoints f(cMo, cdMo);
+  vpServo servo;
+  servo.setServo(vpServo::EYEINHAND_CAMERA);
+  servo.setInteractionMatrixType(vpServo::DESIRED, vpServo::PSEUDO_INVERSE);
+  servo.setLambda(gain);
+  f.addTo(servo);
+  const vpColVector expected = servo.computeControlLaw();
+  FourPoints g(cMo, cdMo);
+  TaskFunction task;
+  task.setAdaptiveGain(gain);
+  g.addTo(task);
+  const vpColVector got = task.computeControlLaw();
+  for (unsigned int i = 0; i < 6; ++i) EXPECT_NEAR(got[i], expected[i], 1e-10) << "component " << i;
+  // Far from s_d the gain is near λ(∞), well below λ(0).
+  EXPECT_LT(task.gainAt(task.error()), 0.5 * 4.0);
+  EXPECT_GT(task.gainAt(task.error()), 0.4);
+  EXPECT_NEAR(task.gainAt(vpColVector(2, 0.0)), 4.0, 1e-12);
+}
+
 TEST(TaskFunction, DefaultWGivesE1EqualToFeatureError) {
   // W = L at s_d of full row rank: e1 = L L⁺ (s − s_d) = s − s_d (paper §4).
   const vpHomogeneousMatrix cMo_near(0.01, 0.0, 0.85, 0.02, 0.0, 0.0);

@@ -66,7 +66,7 @@ def fake_primservo(tmp_path):
 # Tests marked `issue8_tracker` need the trackers of issue 8 (prediction, gating, partial
 # views) and fail on the tracker before it; they are expected failures until it is merged.
 # The one line to remove then:
-ISSUE8_TRACKER_PENDING = True
+ISSUE8_TRACKER_PENDING = False
 
 
 def pytest_collection_modifyitems(config, items):

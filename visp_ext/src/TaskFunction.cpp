@@ -139,7 +139,7 @@ vpColVector TaskFunction::controlLaw(const SecondaryTerms *secondary, const vpCo
     e_ += projector_ * secondary->g_s;
     de_dt += projector_ * secondary->dg_s_dt;
   }
-  return -lambda_ * e_ - de_dt;  // eq. (12)
+  return -gainAt(e_) * e_ - de_dt;  // eq. (12)
 }
 
 }  // namespace primservo

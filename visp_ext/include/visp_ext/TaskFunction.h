@@ -21,6 +21,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/visual_features/vpBasicFeature.h>
+#include <visp3/vs/vpAdaptiveGain.h>
 #include <visp3/vs/vpServo.h>
 
 namespace primservo {
@@ -41,6 +42,12 @@ class TaskFunction {
   void addFeature(vpBasicFeature &s, vpBasicFeature &s_d,
                   unsigned int select = vpBasicFeature::FEATURE_ALL);
   void setLambda(double lambda);
+  /// A gain that depends on the error (ViSP's vpAdaptiveGain): λ(‖e‖∞), high
+  /// near convergence and low far from it, so that the first steps from a
+  /// far-off start stay small (the trackers can follow) and the end is fast.
+  void setAdaptiveGain(const vpAdaptiveGain &gain) { adaptive_ = gain; }
+  /// The λ of eq. (12) for the task error e.
+  double gainAt(const vpColVector &e) const { return adaptive_ ? adaptive_->value_const(e.infinityNorm()) : lambda_; }
   void setInteractionMode(InteractionMode mode);
   /// A user W (n × 6, full row rank, Ker W = Ker L at s_d, eq. 10). Checked by
   /// validateW(); without it W = L.
@@ -94,6 +101,7 @@ class TaskFunction {
 
   vpServo servo_;
   double lambda_ = 0.5;
+  std::optional<vpAdaptiveGain> adaptive_;
   InteractionMode mode_ = InteractionMode::Desired;
   std::optional<vpMatrix> user_W_;
 
