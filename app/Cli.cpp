@@ -1,8 +1,10 @@
 #include "Cli.h"
 
 #include <iostream>
+#include <new>
 
 #include <CLI/CLI.hpp>
+#include <gsl/gsl_errno.h>
 #include <visp3/core/vpException.h>
 
 #include "Commands.h"
@@ -27,6 +29,30 @@ CLI::Validator atLeast(int min) {
       "INT>=" + std::to_string(min));
 }
 
+/// A message on one line: line breaks and control characters shown as spaces.
+std::string oneLine(std::string text) {
+  for (char &c : text)
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+/// While alive, whatever a library prints on std::cout (ViSP's "Found camera
+/// with name", "Excess velocity") goes nowhere: stdout is for results, which
+/// go to `results()`, the real stdout.
+class ResultsOnlyStdout {
+ public:
+  ResultsOnlyStdout() : results_(std::cout.rdbuf()) { std::cout.rdbuf(nullptr); }
+  ~ResultsOnlyStdout() {
+    std::cout.rdbuf(results_.rdbuf());
+    std::cout.clear();
+  }
+  std::ostream &results() { return results_; }
+
+ private:
+  std::ostream results_;
+};
+
 /// Runs a subcommand: bad input is one line and exit 2, anything unexpected
 /// one line and exit 1 — never an exception trace.
 template <class Fn> int guarded(Fn &&fn) {
@@ -38,30 +64,42 @@ template <class Fn> int guarded(Fn &&fn) {
   } catch (const std::invalid_argument &error) {
     std::cerr << "primservo: error: " << error.what() << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc &) {
+    std::cerr << "primservo: error: out of memory\n";
+    return kExitFailure;
   } catch (const vpException &error) {
-    std::cerr << "primservo: ViSP error: " << error.getStringMessage() << "\n";
+    std::cerr << "primservo: ViSP error: " << oneLine(error.getStringMessage()) << "\n";
     return kExitFailure;
   } catch (const std::exception &error) {
-    std::cerr << "primservo: error: " << error.what() << "\n";
+    std::cerr << "primservo: error: " << oneLine(error.what()) << "\n";
     return kExitFailure;
   }
 }
 
 }  // namespace
 
-int runLinkage(const LinkageOptions &options) {
+int runLinkage(const LinkageOptions &options, std::ostream &out) {
   const Task task = loadTask(options.task_path);
   const TaskLinkage linkage = computeTaskLinkage(task);
-  if (options.json) printLinkageJson(linkage, std::cout);
-  else printLinkage(task, linkage, std::cout);
+  if (options.json) printLinkageJson(linkage, out);
+  else printLinkage(task, linkage, out);
+  out.flush();
   return kExitOk;
 }
 
+int runLinkage(const LinkageOptions &options) { return runLinkage(options, std::cout); }
+
 int runCli(int argc, char **argv) {
+  // GSL's default error handler aborts the process (an SVD that does not
+  // converge): with it off, ViSP gets an error code and our checks a
+  // non-finite result, which is reported; no input may reach a signal.
+  gsl_set_error_handler_off();
   CLI::App app{
       "primservo: visual servoing on geometrical primitives (lines, cylinders, spheres),\n"
       "after Chaumette, Rives and Espiau. Every subcommand reads one task file (YAML).\n"
-      "Exit status: 0 success, 2 bad input, 3 tracking lost, 1 anything else.",
+      "Exit status: 0 success; 2 bad input (one line naming the file and key); 3 the loop\n"
+      "stopped with zero velocity (tracking lost, or a non-finite command T_c); 130 / 143\n"
+      "interrupted by SIGINT / SIGTERM (zero velocity sent, summary written); 1 anything else.",
       "primservo"};
   app.require_subcommand(1);
   app.footer(
@@ -89,6 +127,8 @@ int runCli(int argc, char **argv) {
   simulate_cmd->add_option("--iterations", simulate.iterations, "override control.iterations")->check(atLeast(1));
   simulate_cmd->add_option("--video", simulate.video, "write the annotated frames as a video (needs OpenCV)");
   simulate_cmd->add_flag("--quiet,-q", simulate.quiet, "no progress line");
+  simulate_cmd->add_flag("--force", simulate.force,
+                         "replace the run already in --out (its log, summary, task copy and frames)");
 
   RunOptions run;
   auto *run_cmd = app.add_subcommand(
@@ -105,14 +145,23 @@ int runCli(int argc, char **argv) {
   run_cmd->add_flag("--skip-missing", run.skip_missing,
                     "go on past a missing numbered frame with a warning (default: exit 2 before processing)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress line");
+  run_cmd->add_flag("--force", run.force, "replace the run already in --out (its log, summary, task copy and frames)");
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp &help) {
+    return app.exit(help);
+  } catch (const CLI::CallForVersion &version) {
+    return app.exit(version);
   } catch (const CLI::ParseError &error) {
-    const int code = app.exit(error);
-    return code == 0 ? kExitOk : kExitBadInput;
+    // One line, like every other bad input (CLI11 would add a second one).
+    std::cerr << "primservo: error: " << oneLine(error.what()) << " (primservo --help lists the options)\n";
+    return kExitBadInput;
   }
-  if (*linkage_cmd) return guarded([&] { return runLinkage(linkage); });
+  ResultsOnlyStdout stdout_guard;
+  if (*linkage_cmd) return guarded([&] { return runLinkage(linkage, stdout_guard.results()); });
   if (*simulate_cmd) return guarded([&] { return runSimulate(simulate); });
   return guarded([&] { return runRecorded(run); });
 }

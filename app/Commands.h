@@ -3,6 +3,7 @@
 // directly, the command line (Cli.cpp) only parses into them.
 
 #include <optional>
+#include <ostream>
 #include <string>
 
 namespace primservo {
@@ -19,6 +20,7 @@ struct SimulateOptions {
   std::string video;    ///< optional annotated video output
   bool quiet = false;
   std::optional<int> iterations;  ///< overrides control.iterations
+  bool force = false;             ///< replace a run already in out_dir (OutputFolder.h)
 };
 
 struct RunOptions {
@@ -30,9 +32,12 @@ struct RunOptions {
   std::string video;  ///< optional annotated video output
   bool quiet = false;
   bool skip_missing = false;  ///< a missing numbered frame: warn and skip it instead of failing (exit 2)
+  bool force = false;         ///< replace a run already in out_dir (OutputFolder.h)
 };
 
 int runLinkage(const LinkageOptions &options);
+/// The same, printing its result to `out` (the command line's stdout).
+int runLinkage(const LinkageOptions &options, std::ostream &out);
 int runSimulate(const SimulateOptions &options);
 int runRecorded(const RunOptions &options);
 

@@ -3,6 +3,39 @@
 #include <cmath>
 
 namespace primservo {
+namespace {
+
+/// The feature's name without the "k:" primitive prefix.
+std::string baseName(const std::string &name) {
+  const auto colon = name.find(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+/// Documented ranges of s_d given in the image (README): angles in degrees,
+/// coordinates normalised (10 is 84 degrees off the optical axis), moments of
+/// an ellipse that the camera can see.
+void checkDesiredRanges(const Task &task, const std::vector<std::string> &names, const std::vector<double> &values) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string name = baseName(names[i]);
+    const double x = values[i];
+    auto fail = [&](const std::string &range) {
+      throw ConfigError(task.source, "desired_features",
+                        names[i] + " = " + std::to_string(x) + " must be " + range);
+    };
+    if (name.rfind("theta", 0) == 0) {
+      if (!(std::fabs(x) <= 360)) fail("in [-360, 360] (degrees)");
+    } else if (name == "mu" || name == "n20" || name == "n02") {
+      if (!(x > 0 && x <= 1)) fail("in (0, 1] (a visible ellipse)");
+    } else if (name == "n11") {
+      if (!(i >= 1 && i + 1 < values.size() && x * x < values[i - 1] * values[i + 1]))
+        fail("such that n11^2 < n20 n02 (an ellipse)");
+    } else if (!(std::fabs(x) <= 10)) {
+      fail("in [-10, 10] (normalised image coordinates)");
+    }
+  }
+}
+
+}  // namespace
 
 void setDesiredFeatures(const Task &task, FeatureStack &stack) {
   if (task.desired_features) {
@@ -16,9 +49,10 @@ void setDesiredFeatures(const Task &task, FeatureStack &stack) {
                         }() + "), got " + std::to_string(values.size()));
     if (!task.desired_depth)
       throw ConfigError(task.source, "desired_depth", "missing key (needed with desired_features for L at s_d)");
+    const auto names = stack.names();
+    checkDesiredRanges(task, names, values);
     // Angles in the task file are degrees: θ of lines too.
     std::vector<double> radians = values;
-    const auto names = stack.names();
     for (size_t i = 0; i < names.size(); ++i) {
       const auto colon = names[i].find(':');
       if (names[i].compare(colon == std::string::npos ? 0 : colon + 1, 5, "theta") == 0) radians[i] *= M_PI / 180.0;

@@ -8,12 +8,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include <unistd.h>
-
 #include <visp3/core/vpException.h>
 #include <visp3/io/vpImageIo.h>
-#include <visp3/io/vpVideoReader.h>
 
+#include "ImageHeader.h"
+#include "StderrCapture.h"
 #include "Task.h"
 
 namespace primservo {
@@ -28,63 +27,18 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// A printf pattern split around its single integer conversion: prefix, suffix.
-struct Pattern {
-  std::string prefix, suffix;
-};
-
 /// Splits "image.%04d.png" into ("image.", ".png"); false when the file name
 /// holds no integer conversion (or more than one).
-bool splitPattern(const std::string &name, Pattern &pattern) {
+bool splitPattern(const std::string &name, FramePattern &pattern) {
   const auto percent = name.find('%');
   if (percent == std::string::npos) return false;
   size_t k = percent + 1;
   while (k < name.size() && std::isdigit(static_cast<unsigned char>(name[k]))) ++k;
   if (k >= name.size() || (name[k] != 'd' && name[k] != 'i' && name[k] != 'u')) return false;
   pattern.prefix = name.substr(0, percent);
+  pattern.flags = name.substr(percent + 1, k - percent - 1);
   pattern.suffix = name.substr(k + 1);
   return pattern.suffix.find('%') == std::string::npos;
-}
-
-/// Holds back what libraries print on stderr (libpng's "Read Error",
-/// GStreamer's warnings) while a frame is read: a bad frame becomes one
-/// error line that quotes them, a good one prints nothing.
-class StderrCapture {
- public:
-  StderrCapture() {
-    std::fflush(stderr);
-    file_ = std::tmpfile();
-    saved_ = file_ ? ::dup(STDERR_FILENO) : -1;
-    if (saved_ >= 0) ::dup2(::fileno(file_), STDERR_FILENO);
-  }
-  ~StderrCapture() { restore(); }
-  /// Restores stderr and returns the first non-empty line printed meanwhile.
-  std::string restore() {
-    if (saved_ < 0) return text_;
-    std::fflush(stderr);
-    std::cerr.flush();
-    ::dup2(saved_, STDERR_FILENO);
-    ::close(saved_);
-    saved_ = -1;
-    std::rewind(file_);
-    char line[512];
-    while (text_.empty() && std::fgets(line, sizeof line, file_)) {
-      text_ = line;
-      while (!text_.empty() && std::isspace(static_cast<unsigned char>(text_.back()))) text_.pop_back();
-    }
-    std::fclose(file_);
-    file_ = nullptr;
-    return text_;
-  }
-
- private:
-  std::FILE *file_ = nullptr;
-  int saved_ = -1;
-  std::string text_;
-};
-
-std::string withDetail(const std::string &message, const std::string &printed) {
-  return printed.empty() ? message : message + "; the library said: " + printed;
 }
 
 }  // namespace
@@ -97,39 +51,25 @@ bool isVideoFile(const std::string &images) {
          images.find('%') == std::string::npos;
 }
 
-struct ImageSource::Video {
-  vpVideoReader reader;
-  bool first_pending = true;  ///< open() already read the first frame
-  vpImage<unsigned char> first_frame;
-};
-
-ImageSource::ImageSource(const ImageSourceOptions &options) : options_(options) {
-  if (options_.images.empty()) throw ConfigError(kKey, "", "no image sequence given");
-  if (options_.step < 1) throw ConfigError(kKey, "--step", "must be at least 1");
-  step_ = options_.step;
-  if (isVideoFile(options_.images)) openVideo();
-  else openPattern();
-  if (options_.first >= 0 && options_.last >= 0 && options_.last < options_.first)
-    throw ConfigError(options_.images, "--last", "is before --first");
-}
-
-ImageSource::~ImageSource() = default;
-
 std::string ImageSource::fileOf(long index) const {
-  std::vector<char> name(options_.images.size() + 32);
-  std::snprintf(name.data(), name.size(), options_.images.c_str(), static_cast<int>(index));
-  return name.data();
+  // Only the conversion itself goes through snprintf: the folder and the rest
+  // of the name are copied as they are (a '%' in them is not a format).
+  char number[32];
+  std::snprintf(number, sizeof number, ("%" + pattern_.flags + "d").c_str(), static_cast<int>(index));
+  const std::string name = pattern_.prefix + number + pattern_.suffix;
+  return dir_.empty() ? name : (fs::path(dir_) / name).string();
 }
 
 std::string ImageSource::frameName() const { return isVideo() ? options_.images : fileOf(index_); }
 
 void ImageSource::openPattern() {
   const fs::path path(options_.images);
-  Pattern pattern;
+  FramePattern &pattern = pattern_;
   if (!splitPattern(path.filename().string(), pattern))
     throw ConfigError(options_.images, kKey,
                       "expected a printf pattern with one integer conversion (image.%04d.png) or a video file");
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  dir_ = path.has_parent_path() ? path.parent_path().string() : "";
   std::error_code error;
   if (!fs::is_directory(dir, error)) throw ConfigError(options_.images, kKey, "no such folder: " + dir.string());
   // The frames present: names that the pattern prints for their own index.
@@ -160,56 +100,32 @@ void ImageSource::openPattern() {
                         "frame " + std::to_string(index) + " is missing from the sequence " + std::to_string(first_) +
                             ".." + std::to_string(last_) + " (use --last, or --skip-missing to go on without it)");
   }
+  checkHeaders();
   next_ = first_;
 }
 
-void ImageSource::openVideo() {
-  if (!fs::is_regular_file(options_.images)) throw ConfigError(options_.images, kKey, "no such video file");
-  video_ = std::make_unique<Video>();
-  auto &reader = video_->reader;
-  StderrCapture capture;
-  try {
-    reader.setFileName(options_.images);
-    if (options_.first >= 0) reader.setFirstFrameIndex(options_.first);
-    if (options_.last >= 0) reader.setLastFrameIndex(options_.last);
-    reader.setFrameStep(step_);
-    reader.open(video_->first_frame);
-    first_ = reader.getFirstFrameIndex();
-    last_ = reader.getLastFrameIndex();
-  } catch (const vpException &e) {
-    capture.restore();
-    throw ConfigError(options_.images, kKey, "cannot read the video (" + e.getStringMessage() + ")");
+void ImageSource::checkHeaders() const {
+  // Every frame's header, before any frame is processed: a frame of another
+  // size than the camera's (or an absurd one) is refused now, undecoded.
+  for (long index = first_; index <= last_; index += step_) {
+    if (!std::binary_search(present_.begin(), present_.end(), index)) continue;
+    const std::string file = fileOf(index);
+    const auto size = readImageHeaderSize(file);
+    if (!size) continue;
+    const bool expected = options_.expected_width > 0 && options_.expected_height > 0;
+    if (expected ? (size->width != options_.expected_width || size->height != options_.expected_height)
+                 : (size->width > kMaxFrameSide || size->height > kMaxFrameSide))
+      throw ConfigError(file, "",
+                        "the image is " + std::to_string(size->width) + "x" + std::to_string(size->height) +
+                            (expected ? " but the camera" + (options_.camera_source.empty() ? "" : " of " + options_.camera_source) +
+                                            " is " + std::to_string(options_.expected_width) + "x" +
+                                            std::to_string(options_.expected_height)
+                                      : ", larger than " + std::to_string(kMaxFrameSide) + " pixels a side"));
   }
-  capture.restore();
-  if (video_->first_frame.getSize() == 0) throw ConfigError(options_.images, kKey, "the video has no frame");
-  next_ = first_;
 }
 
 bool ImageSource::next(vpImage<unsigned char> &I) {
-  if (video_) {
-    if (video_->first_pending) {
-      video_->first_pending = false;
-      I = video_->first_frame;
-      index_ = first_;
-      next_ = first_ + step_;
-      return true;
-    }
-    if (next_ > last_ || video_->reader.end()) return false;
-    StderrCapture capture;
-    try {
-      video_->reader.acquire(I);
-    } catch (const vpException &e) {
-      const std::string printed = capture.restore();
-      throw ConfigError(options_.images, kKey,
-                        withDetail("cannot read frame " + std::to_string(next_) + " (" + e.getStringMessage() + ")",
-                                   printed));
-    }
-    capture.restore();
-    if (I.getSize() == 0) return false;  // the container announced more frames than it holds
-    index_ = next_;
-    next_ += step_;
-    return true;
-  }
+  if (video_) return nextVideoFrame(I);
   while (next_ <= last_ && !std::binary_search(present_.begin(), present_.end(), next_)) {
     std::cerr << "primservo: warning: " << fileOf(next_) << ": missing frame skipped\n";
     skipped_.push_back(next_);
@@ -223,6 +139,9 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
   } catch (const vpException &e) {
     const std::string printed = capture.restore();
     throw ConfigError(file, "", withDetail("cannot read the image (" + e.getStringMessage() + ")", printed));
+  } catch (const std::bad_alloc &) {
+    capture.restore();
+    throw ConfigError(file, "", "cannot read the image (too large to decode)");
   }
   capture.restore();
   if (I.getSize() == 0) throw ConfigError(file, "", "cannot read the image (empty)");

@@ -1,11 +1,13 @@
 #pragma once
 // The frames of a recorded sequence, in order: numbered image files given by a
 // printf pattern (image.%04d.png, PGM, PNG, JPEG) or a video file read through
-// vpVideoReader (OpenCV). Colour frames are converted to grey.
+// cv::VideoCapture (OpenCV). Colour frames are converted to grey.
 //
 // Bad input is a ConfigError naming the file: a pattern that matches no file,
 // an unreadable or truncated image, a missing frame in the middle of the
-// requested range (unless `skip_missing`, which warns and goes on).
+// requested range (unless `skip_missing`, which warns and goes on), a frame
+// whose header gives another size than the camera's, a video frame that
+// cannot be decoded (truncated or corrupt file; `skip_missing` skips it).
 
 #include <memory>
 #include <string>
@@ -23,6 +25,17 @@ struct ImageSourceOptions {
   long last = -1;      ///< last frame index (-1: the largest present)
   long step = 1;
   bool skip_missing = false;  ///< a missing numbered frame: warn and skip instead of failing
+  unsigned expected_width = 0, expected_height = 0;  ///< the camera's image size (0: not checked)
+  std::string camera_source;  ///< the task file, named when a frame's size differs
+};
+
+/// Largest frame side accepted when no camera size is given, pixels.
+constexpr unsigned long kMaxFrameSide = 8192;
+
+/// A file name pattern split around its single integer conversion:
+/// prefix, the conversion's flags and width ("04"), suffix.
+struct FramePattern {
+  std::string prefix, flags, suffix;
 };
 
 /// Undistorts frames of a camera with radial distortion (ViSP's kud model),
@@ -66,10 +79,14 @@ class ImageSource {
 
  private:
   void openPattern();
+  void checkHeaders() const;
   void openVideo();
+  bool nextVideoFrame(vpImage<unsigned char> &I);
   std::string fileOf(long index) const;
 
   ImageSourceOptions options_;
+  FramePattern pattern_;
+  std::string dir_;  ///< folder of the numbered frames ("" for the current one)
   struct Video;
   std::unique_ptr<Video> video_;
   long first_ = 0, last_ = -1, step_ = 1;

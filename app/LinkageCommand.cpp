@@ -9,6 +9,14 @@
 
 namespace primservo {
 
+LinkageAnalysis analyseTaskLinkage(const Task &task, const vpMatrix &L_sd) {
+  try {
+    return analyseLinkage(L_sd);
+  } catch (const std::invalid_argument &error) {
+    throw ConfigError(task.source, task.desired_features ? "desired_features" : "pose.desired", error.what());
+  }
+}
+
 TaskLinkage computeTaskLinkage(const Task &task) {
   FeatureStack stack = makeFeatureStack(task.scene);
   setDesiredFeatures(task, stack);
@@ -18,7 +26,7 @@ TaskLinkage computeTaskLinkage(const Task &task) {
   result.feature_names = stack.names();
   result.desired_features = stack.desired();
   result.L = function.desiredInteractionMatrix();
-  result.analysis = analyseLinkage(result.L);
+  result.analysis = analyseTaskLinkage(task, result.L);
   return result;
 }
 

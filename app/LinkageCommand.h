@@ -17,6 +17,10 @@ struct TaskLinkage {
   LinkageAnalysis analysis;
 };
 
+/// analyseLinkage() of L at s_d, its errors (a non-finite L) naming the task
+/// file and the key that gave s_d (desired_features, else pose.desired).
+LinkageAnalysis analyseTaskLinkage(const Task &task, const vpMatrix &L_sd);
+
 /// Builds s_d of the task (from pose.desired or desired_features) and analyses L at s_d.
 TaskLinkage computeTaskLinkage(const Task &task);
 

@@ -17,6 +17,8 @@
 #include "FrameWriter.h"
 #include "ImageGeometry.h"
 #include "ImageSource.h"
+#include "LoopSafety.h"
+#include "OutputFolder.h"
 #include "Progress.h"
 #include "RunLog.h"
 #include "RunOutcome.h"
@@ -108,10 +110,12 @@ void startTrackers(ServoSession &session, const vpImage<unsigned char> &I, const
 int runRecorded(const RunOptions &options) {
   const Task task = loadTask(options.task_path);
   checkRunnable(task);
-  ImageSource source({options.images, options.first, options.last, options.step, options.skip_missing});
+  ImageSource source({options.images, options.first, options.last, options.step, options.skip_missing,
+                      task.camera.width, task.camera.height, task.source});
   ServoSession session(task);
   session.setMotionKnown(false);  // open loop: jumps are measured against the previous frame
 
+  prepareOutputFolder(options.out_dir, options.force);
   RunLog log(options.out_dir, session.s_d().size(), false);
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
@@ -124,6 +128,7 @@ int runRecorded(const RunOptions &options) {
   nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
   std::vector<int> reinitialised;
   Progress progress("run", source.count(), options.quiet);
+  LoopSafety safety(task.control.max_velocity);
 
   auto summary = [&](const std::string &failure) {
     nlohmann::json j = commonSummary(task, session, outcome, "run", options.task_path, failure);
@@ -208,6 +213,7 @@ int runRecorded(const RunOptions &options) {
         log.write(row);
         outcome.untracked(k);
         session.applied(k, v);
+        if (safety.mustStop(outcome, k)) break;
         if (frames.wants(k)) {
           vpImage<vpRGBa> annotated;
           vpImageConvert::convert(I, annotated);
@@ -228,12 +234,12 @@ int runRecorded(const RunOptions &options) {
       start = Clock::now();
       v = session.control(k);
       control_times.add(microsecondsSince(start));
-      session.applied(k, v);
+      const SafeCommand command = safety.command(k, v, row);  // finite, within control.max_velocity
+      session.applied(k, command.appliedVector());
 
       row.err_norm = session.errorNorm();
       row.s = session.s();
       row.s_d = session.s_d();
-      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
       const bool detection_frame = !seeds.empty();
@@ -245,8 +251,9 @@ int runRecorded(const RunOptions &options) {
         frames.write(k, annotated, detection_frame);
       }
       progress.update(k, row.err_norm, session.phase(k));
+      if (safety.mustStop(command, outcome, k)) break;
     }
-    if (redetect && !outcome.lost_at)  // the sequence ended before re-detection could be tried
+    if (redetect && !outcome.stoppedEarly())  // the sequence ended before re-detection could be tried
       outcome.lost(outcome.iterations_done - 1, losses.back().value("reason", std::string()));
   } catch (const std::exception &error) {
     progress.finish();

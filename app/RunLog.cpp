@@ -8,6 +8,8 @@
 
 namespace primservo {
 
+const char *const RunLog::kSafetyColumns = "saturated,vcmd_x,vcmd_y,vcmd_z,wcmd_x,wcmd_y,wcmd_z";
+
 RunLog::RunLog(const std::string &out_dir, size_t feature_count, bool simulate)
     : feature_count_(feature_count), simulate_(simulate) {
   std::error_code error;
@@ -24,6 +26,7 @@ RunLog::RunLog(const std::string &out_dir, size_t feature_count, bool simulate)
     for (size_t i = 0; i < feature_count; ++i) csv_ << ",gt_" << i;
     csv_ << ",cam_tx,cam_ty,cam_tz,cam_rx,cam_ry,cam_rz";
   }
+  csv_ << "," << kSafetyColumns;
   csv_ << "\n" << std::setprecision(10);
   csv_.flush();
 }
@@ -40,6 +43,8 @@ void RunLog::write(const LogRow &row) {
     values(row.ground_truth);
     for (int i = 0; i < 6; ++i) csv_ << "," << (row.oMc ? (*row.oMc)[i] : NAN);
   }
+  csv_ << "," << (row.saturated ? 1 : 0);
+  for (double v : row.v_cmd) csv_ << "," << v;
   csv_ << "\n";
   csv_.flush();
 }

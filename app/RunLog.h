@@ -1,7 +1,9 @@
 #pragma once
 // The output folder of a run: log.csv written row by row (flushed, so a
 // killed run keeps its rows), summary.json at the end, the task file copied
-// beside them so that every folder says how it was made.
+// beside them so that every folder says how it was made. The last columns
+// of a row are loop safety's: `saturated`, then the commanded T_c
+// (vcmd_x, vcmd_y, vcmd_z, wcmd_x, wcmd_y, wcmd_z) beside v_x..w_z sent.
 
 #include <array>
 #include <fstream>
@@ -19,13 +21,17 @@ struct LogRow {
   bool tracked = true;
   double err_norm = 0;
   std::vector<double> s, s_d;
-  std::array<double, 6> v{};                 ///< camera frame, m/s and rad/s
+  std::array<double, 6> v{};                 ///< velocity sent (applied), camera frame, m/s and rad/s
+  std::array<double, 6> v_cmd{};             ///< T_c as the control law gave it, before CommandSafety
+  bool saturated = false;                    ///< v is v_cmd scaled down to control.max_velocity
   std::vector<double> ground_truth;          ///< simulate only
   std::optional<std::array<double, 6>> oMc;  ///< camera pose in the object frame (t, θu rad), simulate only
 };
 
 class RunLog {
  public:
+  /// Column names that loop safety appends at the end of every row.
+  static const char *const kSafetyColumns;
   /// Creates `out_dir` and log.csv with its header. Throws std::invalid_argument
   /// naming the folder when it cannot be written.
   RunLog(const std::string &out_dir, size_t feature_count, bool simulate);

@@ -27,7 +27,7 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"feature_names", session.featureNames()},
           {"desired_features", session.s_d()},
           // Converged: below the threshold at some iteration and still below it at the end.
-          {"converged", outcome.convergence_iteration.has_value() && !outcome.lost_at && failure.empty() &&
+          {"converged", outcome.convergence_iteration.has_value() && !outcome.stoppedEarly() && failure.empty() &&
                             outcome.final_err < task.control.convergence_threshold},
           {"convergence_iteration", optional(outcome.convergence_iteration)},
           {"convergence_threshold", task.control.convergence_threshold},
@@ -35,10 +35,15 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"tracking_lost", outcome.lost_at.has_value()},
           {"lost_at", optional(outcome.lost_at)},
           {"reason", failure.empty() ? outcome.reason : failure},
+          {"interrupted", !outcome.interrupted_by.empty()},
+          {"non_finite_command_at", optional(outcome.command_stopped_at)},
+          {"saturated_iterations", outcome.saturated_count},
           {"rank", session.linkage().rank},
           {"linkage", session.linkage().name},
           {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}, {"iterations", task.control.iterations},
-                       {"target_motion_estimation", task.control.target_motion.has_value()}}},
+                       {"target_motion_estimation", task.control.target_motion.has_value()},
+                       {"max_velocity", {task.control.max_velocity.translation,
+                                         task.control.max_velocity.rotation * 180.0 / M_PI}}}},
           {"secondary", secondary}};
 }
 
@@ -46,6 +51,15 @@ int finishRun(const RunOutcome &outcome, const std::string &out_dir, bool quiet,
   if (!quiet) {
     std::cerr << "log: " << (std::filesystem::path(out_dir) / "log.csv").string() << "\n"
               << "summary: " << (std::filesystem::path(out_dir) / "summary.json").string() << "\n";
+  }
+  if (!outcome.interrupted_by.empty()) {
+    std::cerr << "primservo: " << outcome.reason << " after iteration " << outcome.iterations_done - 1
+              << ": zero velocity sent, summary written\n";
+    return outcome.interrupt_status;
+  }
+  if (outcome.command_stopped_at) {
+    std::cerr << "primservo: " << outcome.reason << "\n";
+    return kExitTrackingLost;
   }
   if (outcome.lost_at) {
     std::cerr << "primservo: tracking lost at iteration " << *outcome.lost_at << loss_detail << ": " << outcome.reason

@@ -34,6 +34,23 @@ struct RunOutcome {
     lost_at = iteration;
     reason = why;
   }
+
+  // Loop safety (CommandSafety.h, StopRequest.h).
+  std::optional<int> command_stopped_at;  ///< a non-finite T_c stopped the loop here (exit 3)
+  std::string interrupted_by;             ///< "SIGINT" / "SIGTERM" when a signal ended the run
+  int interrupt_status = 0;               ///< its exit status (130, 143)
+  int saturated_count = 0;                ///< iterations whose command was scaled down to control.max_velocity
+  void commandStopped(int iteration, const std::string &why) {
+    command_stopped_at = iteration;
+    reason = why;
+  }
+  void interrupted(const std::string &signal_name, int exit_status) {
+    interrupted_by = signal_name;
+    interrupt_status = exit_status;
+    reason = "interrupted by " + signal_name;
+  }
+  /// The loop ended early for a reason of its own (loss, non-finite command, signal).
+  bool stoppedEarly() const { return lost_at || command_stopped_at || !interrupted_by.empty(); }
 };
 
 /// The summary.json keys of ARCHITECTURE.md common to both modes; `failure`

@@ -6,6 +6,7 @@
 #include <visp3/core/vpMath.h>
 
 #include "DesiredFeatures.h"
+#include "LinkageCommand.h"
 
 namespace primservo {
 namespace {
@@ -34,7 +35,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
       throw ConfigError(task.source, "control.W", error.what());
     }
   }
-  linkage_ = analyseLinkage(function_.desiredInteractionMatrix());
+  linkage_ = analyseTaskLinkage(task, function_.desiredInteractionMatrix());
   schedule_ = TrajectorySchedule(task.secondary);
   try {
     schedule_.setWeights(function_.freeMotionProjector());

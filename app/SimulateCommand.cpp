@@ -15,6 +15,8 @@
 #include "DesiredFeatures.h"
 #include "FrameWriter.h"
 #include "FeatureBlocks.h"
+#include "LoopSafety.h"
+#include "OutputFolder.h"
 #include "Progress.h"
 #include "Renderer.h"
 #include "RunLog.h"
@@ -42,18 +44,6 @@ void checkSimulatable(const Task &task) {
   }
 }
 
-/// What the camera really does with T_c: vpSimulatorCamera scales a velocity
-/// beyond its limits down (1 m/s, 90°/s). The schedule, the target-motion
-/// estimate and the jump check must hear of the velocity applied.
-vpColVector saturated(const vpSimulatorCamera &robot, const vpColVector &v) {
-  vpColVector v_max(6);
-  for (int i = 0; i < 3; ++i) {
-    v_max[i] = robot.getMaxTranslationVelocity();
-    v_max[i + 3] = robot.getMaxRotationVelocity();
-  }
-  return vpRobot::saturateVelocities(v, v_max);
-}
-
 }  // namespace
 
 int runSimulate(const SimulateOptions &options) {
@@ -71,6 +61,7 @@ int runSimulate(const SimulateOptions &options) {
   FeatureStack truth = makeFeatureStack(world);
   setDesiredFeatures(task, truth);  // only as the reference the ground truth is aligned with
 
+  prepareOutputFolder(options.out_dir, options.force);
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
@@ -78,6 +69,11 @@ int runSimulate(const SimulateOptions &options) {
   vpSimulatorCamera robot;
   robot.setSamplingTime(task.control.dt);
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
+  // LoopSafety keeps every command within these: ViSP never has to saturate (nor print) again.
+  robot.setMaxTranslationVelocity(task.control.max_velocity.translation);
+  robot.setMaxRotationVelocity(task.control.max_velocity.rotation);
+  robot.setVerbose(false);
+  LoopSafety safety(task.control.max_velocity);
 
   StageTimes render_times, track_times, control_times;
   RunOutcome outcome;
@@ -125,17 +121,18 @@ int runSimulate(const SimulateOptions &options) {
         row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
         robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+        safety.mustStop(outcome, k);  // a signal meanwhile is reported too
         break;
       }
 
       start = Clock::now();
       v = session.control(k);
       control_times.add(microsecondsSince(start));
+      const SafeCommand command = safety.command(k, v, row);  // finite, within control.max_velocity
 
       row.err_norm = session.errorNorm();
       row.s = session.s();
       row.s_d = session.s_d();
-      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
@@ -147,9 +144,10 @@ int runSimulate(const SimulateOptions &options) {
       }
       progress.update(k, row.err_norm, session.phase(k));
 
-      const vpColVector applied = saturated(robot, v);
+      const vpColVector applied = command.appliedVector();
       robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
       session.applied(k, applied);
+      if (safety.mustStop(command, outcome, k)) break;
     }
   } catch (const std::exception &error) {
     progress.finish();

@@ -12,6 +12,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 
+#include "CommandSafety.h"
 #include "Renderer.h"
 #include "Scene.h"
 #include "visp_ext/TargetMotionEstimator.h"
@@ -53,6 +54,7 @@ struct ControlSpec {
   double convergence_threshold = 1e-3;  ///< ‖s − s_d‖ under which the task has converged
   std::optional<vpMatrix> W;            ///< user W (eq. 10); default W = L
   std::optional<AlphaBetaGamma> target_motion;  ///< estimate ∂e1/∂t (eq. 12–13) with this filter
+  VelocityLimits max_velocity;  ///< every command is scaled down within these (CommandSafety.h)
 };
 
 /// simulate: the object moves in the world (the object frame at iteration 0)

@@ -13,6 +13,7 @@ APT_PACKAGES=(
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json, linkage --json
   libgtest-dev         # C++ tests
+  libgsl-dev           # gsl_set_error_handler_off: no GSL abort() on a degenerate SVD
   python3-venv python3-pip
 )
 

@@ -1,0 +1,207 @@
+#include "TaskSections.h"
+
+#include <cmath>
+
+namespace primservo {
+namespace {
+
+/// Sizes of solids, metres: from a micrometre to a kilometre.
+const Range kSizeRange{1e-6, 1e3};
+/// Pixel coordinates of init points.
+const Range kPixelRange = Range::symmetric(1e5);
+constexpr size_t kMaxInitPoints = 1000;
+
+std::optional<ImageInit> readInit(const Reader &r, size_t min_points, const std::string &what) {
+  if (!r.has("init")) return std::nullopt;
+  const YAML::Node init = r.node()["init"];
+  if (init.IsScalar()) {
+    if (init.Scalar() != "auto") r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
+    return ImageInit{};
+  }
+  if (!init.IsSequence()) r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
+  ImageInit result;
+  for (const auto &p : r.rows("init", 2, kMaxInitPoints, kPixelRange)) result.points.push_back({p[0], p[1]});
+  if (result.points.size() < min_points)
+    r.fail("init", what + " needs at least " + std::to_string(min_points) + " points, got " +
+                       std::to_string(result.points.size()));
+  return result;
+}
+
+}  // namespace
+
+Primitive readPrimitive(const Reader &r) {
+  if (!r.node().IsMap()) r.fail("", "expected a map with a 'type' key");
+  const std::string type = r.text("type");
+  if (type == "cylinder") {
+    r.onlyKeys({"type", "axis", "point", "radius", "length", "closed", "init"});
+    CylinderPrimitive c;
+    c.axis = r.unitVector("axis");
+    c.point = r.point("point");
+    c.radius = r.number("radius", kSizeRange);
+    c.length = r.number("length", 0.8, kSizeRange);
+    c.closed = r.flag("closed", true);
+    c.init = readInit(r, 4, "a cylinder (two points on each limb)");
+    if (c.init && !c.init->automatic() && c.init->points.size() != 4)
+      r.fail("init", "a cylinder takes four points: two on each limb");
+    return c;
+  }
+  if (type == "sphere") {
+    r.onlyKeys({"type", "center", "radius", "init"});
+    SpherePrimitive s;
+    s.center = r.point("center");
+    s.radius = r.number("radius", kSizeRange);
+    s.init = readInit(r, 5, "an ellipse");
+    return s;
+  }
+  if (type == "square") {
+    r.onlyKeys({"type", "center", "normal", "side", "init"});
+    SquarePrimitive s;
+    s.center = r.point("center");
+    s.normal = r.unitVector("normal");
+    s.side = r.number("side", kSizeRange);
+    s.init = readInit(r, 4, "a square (its four corners)");
+    if (s.init && !s.init->automatic() && s.init->points.size() != 4)
+      r.fail("init", "a square takes its four corners, in order around it");
+    return s;
+  }
+  if (type == "line") {
+    r.onlyKeys({"type", "point", "direction", "init"});
+    LinePrimitive l;
+    l.geometry = r.has("point") || r.has("direction");
+    if (l.geometry) {
+      l.point = r.point("point");
+      l.direction = r.unitVector("direction");
+    }
+    l.init = readInit(r, 2, "a line");
+    if (l.init && !l.init->automatic() && l.init->points.size() != 2)
+      r.fail("init", "a line takes two points [[u1, v1], [u2, v2]]");
+    return l;
+  }
+  if (type == "point") {
+    r.onlyKeys({"type", "position"});
+    return PointPrimitive{r.point("position")};
+  }
+  if (type == "ellipse") {
+    r.onlyKeys({"type", "init"});
+    return EllipsePrimitive{readInit(r, 5, "an ellipse")};
+  }
+  r.fail("type", "unknown primitive '" + type + "' (expected cylinder, sphere, square, line, point or ellipse)");
+}
+
+vpHomogeneousMatrix readPose(const Reader &r, const std::string &key) {
+  const auto p = r.vector(key, 6, kCoordinateRange);
+  for (int i = 3; i < 6; ++i)
+    if (std::fabs(p[i]) > 360) r.fail(key, "the rotation θu is in degrees, each component in [-360, 360]");
+  return poseFromVector(p);
+}
+
+ControlSpec readControl(const Reader &r) {
+  ControlSpec c;
+  if (!r.node().IsDefined()) return c;
+  r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W", "target_motion",
+              "max_velocity"});
+  c.lambda = r.number("lambda", c.lambda, Range::positive(100));
+  const std::string interaction = r.text("interaction", "desired");
+  if (interaction == "desired") c.interaction = InteractionMode::Desired;
+  else if (interaction == "current") c.interaction = InteractionMode::Current;
+  else if (interaction == "mean") c.interaction = InteractionMode::Mean;
+  else r.fail("interaction", "expected desired, current or mean (got '" + interaction + "')");
+  c.dt = r.number("dt", c.dt, Range{1e-4, 10});
+  c.iterations = static_cast<int>(r.whole("iterations", c.iterations, 1, 1000000));
+  c.convergence_threshold = r.number("convergence_threshold", c.convergence_threshold, Range::positive(1e3));
+  if (r.has("W")) {
+    const auto rows = r.rows("W", 6, 64, Range::symmetric(1e6));
+    vpMatrix W(static_cast<unsigned>(rows.size()), 6);
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (unsigned j = 0; j < 6; ++j) W[i][j] = rows[i][j];
+    c.W = W;
+  }
+  if (r.has("target_motion")) {
+    const Reader f = r.child("target_motion");
+    f.onlyKeys({"alpha", "beta", "gamma"});
+    AlphaBetaGamma gains;
+    gains.alpha = f.number("alpha", gains.alpha, Range::positive(1));
+    gains.beta = f.number("beta", gains.beta, Range{0, 2});
+    gains.gamma = f.number("gamma", gains.gamma, Range{0, 2});
+    c.target_motion = gains;
+  }
+  if (r.has("max_velocity")) {
+    const auto limits = r.vector("max_velocity", 2, Range::symmetric(1e6));
+    if (!Range::positive(10).contains(limits[0]))
+      r.fail("max_velocity", "the translation limit (m/s) must be in " + Range::positive(10).text());
+    if (!Range::positive(360).contains(limits[1]))
+      r.fail("max_velocity", "the rotation limit (deg/s) must be in " + Range::positive(360).text());
+    c.max_velocity = {limits[0], limits[1] * kDegree};
+  }
+  return c;
+}
+
+std::optional<TargetMotion> readTarget(const Reader &r) {
+  if (!r.node().IsDefined()) return std::nullopt;
+  r.onlyKeys({"velocity", "angular_velocity", "from"});
+  TargetMotion m;
+  if (r.has("velocity")) {
+    const auto v = r.vector("velocity", 3, Range::symmetric(10));
+    m.velocity = {v[0], v[1], v[2]};
+  }
+  if (r.has("angular_velocity")) {
+    const auto w = r.vector("angular_velocity", 3, Range::symmetric(360));
+    for (int i = 0; i < 3; ++i) m.angular_velocity[i] = w[i] * kDegree;
+  }
+  m.from = static_cast<int>(r.whole("from", 0, 0, 1000000));
+  return m;
+}
+
+std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string &source, const VelocityLimits &limits) {
+  std::vector<TrajectorySegment> segments;
+  if (!r.node().IsDefined() || r.node().IsNull()) return segments;
+  if (!r.node().IsSequence()) r.fail("", "expected a list of {axis, velocity, from, to}");
+  for (size_t k = 0; k < r.node().size(); ++k) {
+    Reader s(r.node()[k], "secondary[" + std::to_string(k) + "]", source);
+    s.onlyKeys({"axis", "velocity", "from", "to"});
+    TrajectorySegment segment;
+    const std::string axis = s.text("axis");
+    segment.axis = cameraAxisIndex(axis);
+    if (segment.axis < 0) s.fail("axis", "expected vx, vy, vz, wx, wy or wz (got '" + axis + "')");
+    // Within the velocity limits: m/s on translation axes, deg/s on rotation axes (converted here).
+    const bool rotation = segment.axis >= 3;
+    const double bound = rotation ? limits.rotation / kDegree : limits.translation;
+    segment.velocity = s.number("velocity", Range::symmetric(bound)) * (rotation ? kDegree : 1.0);
+    segment.from = static_cast<int>(s.whole("from", 0, 100000000));
+    segment.to = static_cast<int>(s.whole("to", 0, 100000000));
+    if (segment.to <= segment.from) s.fail("to", "expected 0 <= from < to");
+    segments.push_back(segment);
+  }
+  return segments;
+}
+
+TrackerSpec readTracker(const Reader &r) {
+  TrackerSpec t;
+  if (!r.node().IsDefined()) return t;
+  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px", "max_jump_deg"});
+  t.range = static_cast<int>(r.whole("range", t.range, 1, 100));
+  t.threshold = r.number("threshold", t.threshold, Range::positive(1e8));
+  t.sample_step = static_cast<int>(r.whole("sample_step", t.sample_step, 1, 1000));
+  t.mask_size = static_cast<int>(r.whole("mask_size", t.mask_size, 1, 31));
+  t.ellipse_sample_step = static_cast<int>(r.whole("ellipse_sample_step", t.ellipse_sample_step, 1, 90));
+  t.max_jump_px = r.number("max_jump_px", t.max_jump_px, Range::positive(1e4));
+  t.max_jump_deg = r.number("max_jump_deg", t.max_jump_deg, Range::positive(180));
+  return t;
+}
+
+RenderSpec readRender(const Reader &r) {
+  RenderSpec spec;
+  if (!r.node().IsDefined()) return spec;
+  r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera",
+              "scene"});
+  auto &s = spec.settings;
+  s.noise_sigma = r.number("noise_sigma", s.noise_sigma, Range{0, 64});
+  s.blur_sigma = r.number("blur_sigma", s.blur_sigma, Range{0, 10});
+  s.seed = static_cast<unsigned>(r.whole("seed", s.seed, 0, 4294967295L));
+  s.background = r.number("background", s.background, Range{0, 255});
+  s.textured_background = r.flag("textured_background", s.textured_background);
+  s.light_gradient = r.number("light_gradient", s.light_gradient, Range::symmetric(255));
+  return spec;
+}
+
+}  // namespace primservo
