@@ -181,7 +181,9 @@ TEST(SimulateOutput, SummaryAndLogFollowTheInterface) {
   const Log log = readLog(dir);
   const std::vector<std::string> expected = {"iter", "t", "tracked", "err_norm", "s_0", "s_1", "s_2", "sd_0", "sd_1",
                                              "sd_2", "v_x", "v_y", "v_z", "w_x", "w_y", "w_z", "gt_0", "gt_1", "gt_2",
-                                             "cam_tx", "cam_ty", "cam_tz", "cam_rx", "cam_ry", "cam_rz"};
+                                             "cam_tx", "cam_ty", "cam_tz", "cam_rx", "cam_ry", "cam_rz",
+                                             // loop safety's columns, appended at the end (issue 9)
+                                             "saturated", "vcmd_x", "vcmd_y", "vcmd_z", "wcmd_x", "wcmd_y", "wcmd_z"};
   EXPECT_EQ(log.header, expected);
   EXPECT_TRUE(std::filesystem::exists(dir + "/task.yaml"));
 }
