@@ -33,8 +33,11 @@ def find_primservo(explicit=None):
 
 
 def run_primservo(exe, mode, task, out_dir, images=None, timeout=None, extra=()):
-    """Run `primservo MODE TASK --out DIR [--images PATTERN]`; returns CompletedProcess."""
-    cmd = [str(exe), mode, str(task), "--out", str(out_dir)]
+    """Run `primservo MODE TASK --out DIR [--images PATTERN] --force`; returns CompletedProcess.
+
+    The harness owns its run folders: ``--force`` lets a re-run replace the run
+    already there (primservo refuses a folder holding a run otherwise)."""
+    cmd = [str(exe), mode, str(task), "--out", str(out_dir), "--force"]
     if images:
         cmd += ["--images", str(images)]
     cmd += list(extra)
