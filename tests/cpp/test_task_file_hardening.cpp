@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Subprocess.h"
+#include "LinkageCommand.h"
 #include "Task.h"
 
 using namespace primservo::testing;
@@ -177,4 +178,18 @@ TEST(TaskFileHardening, SecondaryRotationVelocitiesAreDegreesPerSecond) {
   // Beyond control.max_velocity (90 deg/s by default) it is refused.
   EXPECT_THROW(primservo::parseTask(kBase + "secondary:\n  - {axis: wy, velocity: 100, from: 0, to: 10}\n", "t.yaml", "."),
                primservo::ConfigError);
+}
+
+TEST(TaskFileHardening, ANonFiniteInteractionMatrixNamesTheFileAndTheKey) {
+  // "the interaction matrix is not finite" once named neither.
+  const primservo::Task task = primservo::parseTask(kBase, "some/task.yaml", ".");
+  vpMatrix L(4, 6, 0.0);
+  L[1][2] = NAN;
+  try {
+    primservo::analyseTaskLinkage(task, L);
+    FAIL() << "no error";
+  } catch (const primservo::ConfigError &error) {
+    EXPECT_EQ(error.key(), "pose.desired");
+    EXPECT_NE(std::string(error.what()).find("some/task.yaml"), std::string::npos) << error.what();
+  }
 }

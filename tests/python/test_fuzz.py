@@ -1,5 +1,5 @@
 """Fuzzing through the executable (issue 9): seeded mutations of every shipped
-task through `linkage` (and a third of them through `simulate`, 3
+task through `linkage` (and a quarter of them through `simulate`, 3
 iterations). Every exit is 0, 2 or 3; exit 2 is one line on stderr; a log
 left by exit 0 or 3 holds finite velocities within control.max_velocity; no
 crash, no hang. PRIMSERVO_FUZZ_CASES sets the number of mutations per task."""
@@ -9,11 +9,13 @@ from primservo_harness import fuzz
 
 from conftest import TASKS
 
-CASES_PER_TASK = int(os.environ.get("PRIMSERVO_FUZZ_CASES", "200"))
+# Each case is a process start (0.1-0.2 s: ViSP brings 270 shared libraries), so
+# 100 a task keeps the test near a minute on two cores; scripts/fuzz.py runs 10,000.
+CASES_PER_TASK = int(os.environ.get("PRIMSERVO_FUZZ_CASES", "100"))
 
 
 def test_mutated_shipped_tasks_keep_the_contract(primservo_exe):
-    report = fuzz.fuzz(primservo_exe, TASKS, CASES_PER_TASK, seed=9)
+    report = fuzz.fuzz(primservo_exe, TASKS, CASES_PER_TASK, seed=9, simulate_every=4)
     problems = [f"{o.command} [{o.case.mutation}] -> {o.exit}: {o.problem}" for o in report.problems]
     assert not problems, f"{len(problems)} of {len(report.outcomes)} cases broke the contract:\n" + "\n".join(problems[:20])
     counts = report.counts()
