@@ -6,6 +6,12 @@ over the shipped tasks) through `primservo linkage`, every Nth also through
 every broken contract (exit status 1 when there is one).
 
   .venv/bin/python scripts/fuzz.py [--cases 10000] [--seed 1] [--workers 2] [--primservo build/primservo]
+  .venv/bin/python scripts/fuzz.py --in-process [--cases 10000]
+
+Each case through the executable is a process start (0.1-0.5 s on a busy
+two-core machine); --in-process runs the C++ fuzz test (tests/cpp/
+test_fuzz_in_process.cpp: runCli() in one process, every 4th case through
+simulate too) with CASES / 4 mutations per task, in about a minute.
 """
 import argparse
 import json
@@ -27,7 +33,14 @@ def main():
     parser.add_argument("--simulate-every", type=int, default=5, help="every Nth case also through simulate")
     parser.add_argument("--primservo", default=str(REPO / "build" / "primservo"))
     parser.add_argument("--report", help="write every broken contract as JSON here")
+    parser.add_argument("--in-process", action="store_true", help="run build/tests/test_fuzz_in_process instead")
     args = parser.parse_args()
+
+    if args.in_process:
+        import os
+        import subprocess
+        env = dict(os.environ, PRIMSERVO_FUZZ_CASES_PER_TASK=str(-(-args.cases // 4)))
+        return subprocess.run([str(REPO / "build" / "tests" / "test_fuzz_in_process")], env=env).returncode
 
     tasks = sorted((REPO / "data" / "tasks").glob("*.yaml"))
     per_task = -(-args.cases // len(tasks))
