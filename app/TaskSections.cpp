@@ -1,5 +1,6 @@
 #include "TaskSections.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace primservo {
@@ -17,6 +18,23 @@ std::optional<ImageInit> readInit(const Reader &r, size_t min_points, const std:
   if (init.IsScalar()) {
     if (init.Scalar() != "auto") r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
     return ImageInit{};
+  }
+  if (init.IsMap()) {
+    // init: {auto: true, near: [[u, v], ...], roi: [u0, v0, u1, v1]}
+    const Reader m = r.child("init");
+    m.onlyKeys({"auto", "near", "roi"});
+    if (!m.has("auto") || !m.node()["auto"].IsScalar() || m.node()["auto"].Scalar() != "true")
+      m.fail("auto", "expected 'auto: true' (give points as a list instead of a map)");
+    ImageInit result;
+    if (m.has("near"))
+      for (const auto &p : m.rows("near", 2, kMaxInitPoints, kPixelRange)) result.near.push_back({p[0], p[1]});
+    if (m.has("roi")) {
+      const auto roi = m.vector("roi", 4, kPixelRange);
+      if (!(roi[0] < roi[2]) || !(roi[1] < roi[3]))
+        m.fail("roi", "expected [u0, v0, u1, v1] in pixels with u0 < u1 and v0 < v1");
+      result.roi = std::array<double, 4>{roi[0], roi[1], roi[2], roi[3]};
+    }
+    return result;
   }
   if (!init.IsSequence()) r.fail("init", "expected 'auto' or a list of [u, v] pixel points");
   ImageInit result;
@@ -178,8 +196,16 @@ std::vector<TrajectorySegment> readSecondary(const Reader &r, const std::string 
 TrackerSpec readTracker(const Reader &r) {
   TrackerSpec t;
   if (!r.node().IsDefined()) return t;
-  r.onlyKeys({"range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px", "max_jump_deg"});
+  r.onlyKeys({"range", "max_range", "threshold", "sample_step", "mask_size", "ellipse_sample_step", "max_jump_px",
+              "max_jump_deg", "gate_sigma", "min_site_fraction", "max_residual_px", "redetect_frames", "redetect_gate_px"});
   t.range = static_cast<int>(r.whole("range", t.range, 1, 100));
+  t.max_range = static_cast<int>(r.whole("max_range", std::max(t.max_range, t.range), 1, 200));
+  if (t.max_range < t.range) r.fail("max_range", "must be at least tracker.range (" + std::to_string(t.range) + ")");
+  t.gate_sigma = r.number("gate_sigma", t.gate_sigma, Range::positive(1e3));
+  t.min_site_fraction = r.number("min_site_fraction", t.min_site_fraction, Range::positive(1));
+  t.max_residual_px = r.number("max_residual_px", t.max_residual_px, Range::positive(1e3));
+  t.redetect_frames = static_cast<int>(r.whole("redetect_frames", t.redetect_frames, 1, 10000));
+  t.redetect_gate_px = r.number("redetect_gate_px", t.redetect_gate_px, Range::positive(1e5));
   t.threshold = r.number("threshold", t.threshold, Range::positive(1e8));
   t.sample_step = static_cast<int>(r.whole("sample_step", t.sample_step, 1, 1000));
   t.mask_size = static_cast<int>(r.whole("mask_size", t.mask_size, 1, 31));
