@@ -8,7 +8,7 @@ target_include_directories(primservo_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libraries live in the image-file plugin, loaded when a run reads or writes
 # image files (ImageFiles.h), so that every other process starts fast.
 target_link_libraries(primservo_app PUBLIC visp_ext yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
-                      opencv_imgproc ${CMAKE_DL_LIBS})
+                      opencv_imgproc gsl ${CMAKE_DL_LIBS})
 target_include_directories(primservo_app SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_library(primservo_image_files MODULE plugins/ImageFilesPlugin.cpp)

@@ -1,6 +1,6 @@
 #pragma once
 // Image and video files (PNG/PGM/JPEG through ViSP's io module, videos
-// through vpVideoReader and cv::VideoWriter) behind a plugin loaded on first
+// through cv::VideoCapture and cv::VideoWriter) behind a plugin loaded on first
 // use: libprimservo_image_files.so, beside the executable. Those libraries
 // bring ~220 shared libraries (OpenCV's codecs and video back-ends: GDAL,
 // FFmpeg, GStreamer...) that would cost every process ~0.1 s of CPU at
@@ -18,16 +18,18 @@
 
 namespace primservo {
 
-/// A video read frame by frame (vpVideoReader). Errors are vpException.
+/// A video decoded frame by frame (cv::VideoCapture). No exception escapes:
+/// failures are false.
 class VideoInput {
  public:
   virtual ~VideoInput() = default;
-  /// Opens `file` (frames first..last by step; -1: all) and reads its first frame.
-  virtual void open(const std::string &file, long first, long last, long step, vpImage<unsigned char> &first_frame) = 0;
-  virtual long firstIndex() = 0;
-  virtual long lastIndex() = 0;
-  virtual bool end() = 0;
-  virtual void acquire(vpImage<unsigned char> &I) = 0;
+  virtual bool open(const std::string &file) = 0;
+  /// The frame count the container announces (CAP_PROP_FRAME_COUNT; 0 or less: unknown).
+  virtual double frameCount() = 0;
+  /// Skips one frame without decoding it.
+  virtual bool grab() = 0;
+  /// Decodes the next frame into I, in grey levels; false when none can be.
+  virtual bool read(vpImage<unsigned char> &I) = 0;
 };
 
 /// A colour video written frame by frame (cv::VideoWriter; mp4v for

@@ -6,6 +6,7 @@
 #include <visp3/core/vpMath.h>
 
 #include "DesiredFeatures.h"
+#include "LinkageCommand.h"
 
 namespace primservo {
 
@@ -16,6 +17,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
   setDesiredFeatures(task, features_);
   features_.addTo(function_);
   function_.setLambda(task.control.lambda);
+  if (const auto &g = task.control.adaptive_lambda) function_.setAdaptiveGain(vpAdaptiveGain((*g)[0], (*g)[1], (*g)[2]));
   function_.setInteractionMode(task.control.interaction);
   if (task.control.W) {
     function_.setW(*task.control.W);
@@ -25,7 +27,7 @@ ServoSession::ServoSession(const Task &task) : task_(task), features_(makeFeatur
       throw ConfigError(task.source, "control.W", error.what());
     }
   }
-  linkage_ = analyseLinkage(function_.desiredInteractionMatrix());
+  linkage_ = analyseTaskLinkage(task, function_.desiredInteractionMatrix());
   schedule_ = TrajectorySchedule(task.secondary);
   try {
     schedule_.setWeights(function_.freeMotionProjector());

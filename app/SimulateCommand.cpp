@@ -16,6 +16,8 @@
 #include "FrameWriter.h"
 #include "FeatureBlocks.h"
 #include "GeometricMeasurement.h"
+#include "LoopSafety.h"
+#include "OutputFolder.h"
 #include "Progress.h"
 #include "Renderer.h"
 #include "RunLog.h"
@@ -44,11 +46,6 @@ void checkSimulatable(const Task &task) {
   }
 }
 
-/// What the camera really does with T_c: the simulated camera scales a velocity
-/// beyond its limits down (1 m/s, 90°/s). The schedule, the target-motion
-/// estimate and the jump check must hear of the velocity applied.
-vpColVector saturated(const vpColVector &v) { return SimulatedCamera::saturate(v); }
-
 }  // namespace
 
 int runSimulate(const SimulateOptions &options) {
@@ -72,12 +69,17 @@ int runSimulate(const SimulateOptions &options) {
   setDesiredFeatures(task, sensed_world);
   GeometricMeasurement geometric(sensed_world, task.render.settings.feature_noise, task.render.settings.seed);
 
+  prepareOutputFolder(options.out_dir, options.force);
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
 
   SimulatedCamera robot(task.control.dt);
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
+  // LoopSafety keeps every command within these: the camera never has to saturate again.
+  robot.setMaxTranslationVelocity(task.control.max_velocity.translation);
+  robot.setMaxRotationVelocity(task.control.max_velocity.rotation);
+  LoopSafety safety(task.control.max_velocity);
 
   StageTimes render_times, track_times, control_times, log_times;
   RunOutcome outcome;
@@ -130,17 +132,18 @@ int runSimulate(const SimulateOptions &options) {
         row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
         robot.setVelocity(v);
+        safety.mustStop(outcome, k);  // a signal meanwhile is reported too
         break;
       }
 
       start = Clock::now();
       v = session.control(k);
       control_times.add(microsecondsSince(start));
+      const SafeCommand command = safety.command(k, v, row);  // finite, within control.max_velocity
 
       row.err_norm = session.errorNorm();
       row.s = session.s();
       row.s_d = session.s_d();
-      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       start = Clock::now();
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
@@ -154,9 +157,10 @@ int runSimulate(const SimulateOptions &options) {
       }
       progress.update(k, row.err_norm, session.phase(k));
 
-      const vpColVector applied = saturated(v);
+      const vpColVector applied = command.appliedVector();
       robot.setVelocity(applied);
       session.applied(k, applied);
+      if (safety.mustStop(command, outcome, k)) break;
     }
   } catch (const std::exception &error) {
     progress.finish();

@@ -1,7 +1,7 @@
 #pragma once
 // A free-flying camera that integrates a velocity screw over the sampling
-// time, as ViSP's vpSimulatorCamera does (saturation at 1 m/s and 90°/s, all
-// components scaled by the same factor; wMc ← wMc · exp(v dt)) — without
+// time, as ViSP's vpSimulatorCamera does (saturation, by default at 1 m/s and
+// 90°/s, all components scaled by the same factor; wMc ← wMc · exp(v dt)) — without
 // linking visp_robot, whose dependencies (visp_gui, visp_io, Coin, Qt) cost
 // every process start-up.
 
@@ -12,20 +12,21 @@ namespace primservo {
 
 class SimulatedCamera {
  public:
-  static constexpr double kMaxTranslation = 1.0;  ///< m/s, vpSimulatorCamera's default
-  static double maxRotation();                    ///< rad/s: 90°/s, vpSimulatorCamera's default
-
-  explicit SimulatedCamera(double dt) : dt_(dt) {}
+  explicit SimulatedCamera(double dt);
   void setPosition(const vpHomogeneousMatrix &wMc) { wMc_ = wMc; }
   const vpHomogeneousMatrix &position() const { return wMc_; }
 
+  /// Limits (m/s, rad/s); vpSimulatorCamera's defaults: 1 m/s, 90°/s.
+  void setMaxTranslationVelocity(double v) { max_translation_ = v; }
+  void setMaxRotationVelocity(double w) { max_rotation_ = w; }
   /// v scaled down by the largest ratio of a component to its limit, if above 1.
-  static vpColVector saturate(const vpColVector &v);
+  vpColVector saturate(const vpColVector &v) const;
   /// Applies the camera-frame velocity v (saturated) over dt.
   void setVelocity(const vpColVector &v);
 
  private:
   double dt_;
+  double max_translation_, max_rotation_;
   vpHomogeneousMatrix wMc_;
 };
 

@@ -5,29 +5,32 @@
 #include <opencv2/videoio.hpp>
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/io/vpImageIo.h>
-#include <visp3/io/vpVideoReader.h>
 
 #include "ImageFiles.h"
 
 namespace primservo {
 namespace {
 
-class VispVideoInput : public VideoInput {
+class OpenCvVideoInput : public VideoInput {
  public:
-  void open(const std::string &file, long first, long last, long step, vpImage<unsigned char> &first_frame) override {
-    reader_.setFileName(file);
-    if (first >= 0) reader_.setFirstFrameIndex(first);
-    if (last >= 0) reader_.setLastFrameIndex(last);
-    reader_.setFrameStep(step);
-    reader_.open(first_frame);
+  bool open(const std::string &file) override {
+    try {
+      return capture_.open(file);
+    } catch (const cv::Exception &) {
+      return false;
+    }
   }
-  long firstIndex() override { return reader_.getFirstFrameIndex(); }
-  long lastIndex() override { return reader_.getLastFrameIndex(); }
-  bool end() override { return reader_.end(); }
-  void acquire(vpImage<unsigned char> &I) override { reader_.acquire(I); }
+  double frameCount() override { return capture_.get(cv::CAP_PROP_FRAME_COUNT); }
+  bool grab() override { return capture_.grab(); }
+  bool read(vpImage<unsigned char> &I) override {
+    if (!capture_.read(frame_) || frame_.empty()) return false;
+    vpImageConvert::convert(frame_, I);
+    return true;
+  }
 
  private:
-  vpVideoReader reader_;
+  cv::VideoCapture capture_;
+  cv::Mat frame_;
 };
 
 class OpenCvVideoOutput : public VideoOutput {
@@ -56,7 +59,7 @@ class OpenCvVideoOutput : public VideoOutput {
 
 void readImage(vpImage<unsigned char> &I, const std::string &file) { vpImageIo::read(I, file); }
 void writeImage(const vpImage<vpRGBa> &I, const std::string &file) { vpImageIo::write(I, file); }
-VideoInput *newVideoInput() { return new VispVideoInput; }
+VideoInput *newVideoInput() { return new OpenCvVideoInput; }
 VideoOutput *newVideoOutput() { return new OpenCvVideoOutput; }
 
 const ImageFilesApi kApi{readImage, writeImage, newVideoInput, newVideoOutput};
