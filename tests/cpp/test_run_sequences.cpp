@@ -237,6 +237,91 @@ TEST(RunLosses, ReDetectionAfterALossRecovers) {
   EXPECT_LT(errors.worst.at("rho1"), kRhoPx);
 }
 
+namespace {
+
+/// A bright vertical band (columns 520–600, full height): two straight edges
+/// longer than the cylinder's limbs, far from where the cylinder is.
+void paintBand(vpImage<unsigned char> &I) {
+  for (unsigned v = 0; v < I.getHeight(); ++v)
+    for (unsigned u = 520; u < 600; ++u) I[v][u] = 230;
+}
+
+}  // namespace
+
+TEST(RunLosses, ReDetectionTakesTheContinuingPrimitiveNotAStrongerOneElsewhere) {
+  // Frame 8 hides the cylinder (a loss); from frame 8 on a band with longer
+  // edges stands 200 px away. Re-detection must take the cylinder where its
+  // motion puts it, not the band that a whole-image detection would prefer.
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  const FrameEdit edit = [](int k, vpImage<unsigned char> &I) {
+    if (k == 8) I = 60;
+    if (k >= 8) paintBand(I);
+  };
+  const auto truth = renderSequence(task, cylinderTrajectory(16), dir / "seq", {}, edit);
+  EXPECT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitOk);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 16u);
+  EXPECT_EQ(log.at(8, "tracked"), 0);
+  const auto summary = readJson(dir / "out/summary.json");
+  ASSERT_EQ(summary["reinitialised_frames"].size(), 1u);
+  EXPECT_EQ(summary["reinitialised_frames"][0]["frame"], 9);
+  const auto errors = compareToTruth(log, summary["feature_names"].get<std::vector<std::string>>(), truth, kPx);
+  EXPECT_LT(errors.worst.at("rho1"), kRhoPx) << "a tracked row is on the band";
+  EXPECT_LT(errors.worst.at("rho2"), kRhoPx) << "a tracked row is on the band";
+}
+
+TEST(RunLosses, ReDetectionRefusesEveryCandidateFarFromThePrediction) {
+  // The cylinder is gone from frame 6 on; only the band is left. No frame may
+  // be tracked on it: the run ends untracked (exit 3) after its budget.
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  const FrameEdit edit = [](int k, vpImage<unsigned char> &I) {
+    if (k >= 6) {
+      I = 60;
+      paintBand(I);
+    }
+  };
+  renderSequence(task, cylinderTrajectory(12), dir / "seq", {}, edit);
+  EXPECT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitTrackingLost);
+  const Csv log = readCsv(dir / "out/log.csv");
+  ASSERT_EQ(log.rows.size(), 12u);
+  for (size_t k = 6; k < 12; ++k) EXPECT_EQ(log.at(k, "tracked"), 0) << "row " << k << " tracked on the band";
+  const auto summary = readJson(dir / "out/summary.json");
+  EXPECT_TRUE(summary["reinitialised_frames"].empty());
+  EXPECT_NE(summary["reason"].get<std::string>().find("re-detection"), std::string::npos) << summary["reason"];
+}
+
+TEST(RunLosses, FrameNumbersWithFirstStepAndALoss) {
+  // Files 100..139, every 2nd from 110: rows 0.. are files 110, 112, ...; the
+  // loss at file 120 is row 5, the re-detection file 122, row 6.
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  const FrameEdit blank = [](int k, vpImage<unsigned char> &I) {
+    if (k == 20) I = 60;  // file 120
+  };
+  renderSequence(task, cylinderTrajectory(40), dir / "seq", {}, blank, 100);
+  RunOptions o = runOptions(task, dir / "seq/frame.%04d.png", dir / "out");
+  o.first = 110;
+  o.step = 2;
+  o.save_frames = 100;  // only row 0, plus the loss and the detections
+  EXPECT_EQ(runRecorded(o), kExitOk);
+  const auto summary = readJson(dir / "out/summary.json");
+  ASSERT_EQ(summary["losses"].size(), 1u);
+  EXPECT_EQ(summary["losses"][0]["frame"], 120);
+  EXPECT_EQ(summary["losses"][0]["iteration"], 5);
+  ASSERT_EQ(summary["reinitialised_frames"].size(), 1u);
+  EXPECT_EQ(summary["reinitialised_frames"][0]["frame"], 122);
+  EXPECT_EQ(summary["reinitialised_frames"][0]["iteration"], 6);
+  EXPECT_EQ(summary["detected"][0]["frame"], 110);
+  EXPECT_EQ(summary["detected"][0]["iteration"], 0);
+  for (int frame : {110, 120, 122}) {  // the first frame, the loss, the re-detection
+    char name[64];
+    std::snprintf(name, sizeof name, "out/frames/frame.%04d.png", frame);
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+}
+
 TEST(RunLosses, UnrecoveredLossExits3WithTheLogUpToIt) {
   TempDir dir;
   const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
