@@ -333,10 +333,13 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
     std::optional<DetectedLine> limb[2];
     if (hint.predicted && hint.predicted->lines.size() == 2)
       for (int k = 0; k < 2; ++k) limb[k] = pixelLine(hint.cam, hint.predicted->lines[k]);
+    // Each limb inside the region; the near points near one limb or the other.
+    DetectionHint region_only = hint;
+    region_only.near.clear();
     double best = 0;
     size_t bi = 0, bj = 0;
     for (size_t i = 0; i < lines_.size(); ++i) {
-      if (line_taken_[i] || !std::isfinite(lineCost(lines_[i], hint, nullptr))) continue;
+      if (line_taken_[i] || !std::isfinite(lineCost(lines_[i], region_only, nullptr))) continue;
       for (size_t j = i + 1; j < lines_.size(); ++j) {
         if (line_taken_[j]) continue;
         bool wrapped;
@@ -345,8 +348,15 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
         const double um = 0.5 * (lines_[i].a.get_u() + lines_[i].b.get_u());
         const double vm = 0.5 * (lines_[i].a.get_v() + lines_[i].b.get_v());
         if (distanceToLine(lines_[j], um, vm) < kMinLimbGap) continue;
-        if (!std::isfinite(lineCost(lines_[j], hint, nullptr))) continue;
+        if (!std::isfinite(lineCost(lines_[j], region_only, nullptr))) continue;
         double score = std::min(lines_[i].support, lines_[j].support);
+        if (!hint.near.empty()) {
+          const double gap = meanDistance(hint.near, [&](double u, double v) {
+            return std::min(distanceToLine(lines_[i], u, v), distanceToLine(lines_[j], u, v));
+          });
+          if (gap > hint.gate_px) continue;
+          score /= 1 + gap;
+        }
         if (limb[0]) {
           // After a loss: the pair must continue the two predicted limbs, either way round.
           const double straight = std::max(lineGap(lines_[i], *limb[0]), lineGap(lines_[j], *limb[1]));

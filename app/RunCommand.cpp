@@ -109,8 +109,9 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, b
   }
   if (after_loss) {
     hint.predicted = session.predicted(p);
-    // The gate widens with the prediction's uncertainty, which grows every frame without a measurement.
-    hint.gate_px = task.tracker.redetect_gate_px + 3 * session.predictionSigmaPx(p);
+    // The gate widens with the prediction's uncertainty, which grows every frame
+    // without a measurement, up to twice its width.
+    hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);
   }
   return hint;
 }

@@ -250,12 +250,15 @@ void paintBand(vpImage<unsigned char> &I) {
 
 TEST(RunLosses, ReDetectionTakesTheContinuingPrimitiveNotAStrongerOneElsewhere) {
   // Frame 8 hides the cylinder (a loss); from frame 8 on a band with longer
-  // edges stands 200 px away. Re-detection must take the cylinder where its
+  // edges (the cylinder's top third is hidden) stands 200 px away. Re-detection must take the cylinder where its
   // motion puts it, not the band that a whole-image detection would prefer.
   TempDir dir;
   const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
   const FrameEdit edit = [](int k, vpImage<unsigned char> &I) {
     if (k == 8) I = 60;
+    // From then on the top third is hidden: the cylinder's limbs are shorter than the band's edges.
+    for (unsigned v = 0; k >= 8 && v < 160; ++v)
+      for (unsigned u = 0; u < I.getWidth(); ++u) I[v][u] = 60;
     if (k >= 8) paintBand(I);
   };
   const auto truth = renderSequence(task, cylinderTrajectory(16), dir / "seq", {}, edit);
@@ -269,6 +272,41 @@ TEST(RunLosses, ReDetectionTakesTheContinuingPrimitiveNotAStrongerOneElsewhere) 
   const auto errors = compareToTruth(log, summary["feature_names"].get<std::vector<std::string>>(), truth, kPx);
   EXPECT_LT(errors.worst.at("rho1"), kRhoPx) << "a tracked row is on the band";
   EXPECT_LT(errors.worst.at("rho2"), kRhoPx) << "a tracked row is on the band";
+}
+
+TEST(RunInit, AutoDetectionNearPointsOrInARegionTakesThatObject) {
+  // A band with longer edges than the cylinder's limbs is in every frame: plain
+  // `init: auto` takes the band; `near:` points on a limb, or a region around
+  // the cylinder, take the cylinder.
+  const FrameEdit edit = [](int, vpImage<unsigned char> &I) {
+    for (unsigned v = 0; v < 160; ++v)
+      for (unsigned u = 0; u < I.getWidth(); ++u) I[v][u] = 60;
+    paintBand(I);
+  };
+  const auto poses = cylinderTrajectory(6);
+  const Task geometry = parseTask(cylinderTask(), "inline", ".");
+  const TrackerSeed seed = seedFromGeometry(geometry.scene[0], poses[0], geometry.camera.cam, 640, 480);
+  const vpImagePoint on_limb = seed.lines[0][1];  // the lower end of the first limb: visible
+  char near[160];
+  std::snprintf(near, sizeof near, "{auto: true, near: [[%.1f, %.1f]]}", on_limb.get_u(), on_limb.get_v());
+  for (const std::string init : {std::string(near), std::string("{auto: true, roi: [200, 160, 480, 480]}")}) {
+    TempDir dir;
+    const std::string task = writeFile(dir / "task.yaml", cylinderTask(init));
+    const auto truth = renderSequence(task, poses, dir / "seq", {}, edit);
+    ASSERT_EQ(runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out")), kExitOk) << init;
+    const Csv log = readCsv(dir / "out/log.csv");
+    const auto summary = readJson(dir / "out/summary.json");
+    const auto errors = compareToTruth(log, summary["feature_names"].get<std::vector<std::string>>(), truth, kPx);
+    EXPECT_LT(errors.worst.at("rho1"), kRhoPx) << init << ": not the cylinder";
+  }
+  TempDir dir;
+  const std::string task = writeFile(dir / "task.yaml", cylinderTask("auto"));
+  const auto truth = renderSequence(task, poses, dir / "seq", {}, edit);
+  runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
+  const auto summary = readJson(dir / "out/summary.json");
+  const auto errors = compareToTruth(readCsv(dir / "out/log.csv"), summary["feature_names"].get<std::vector<std::string>>(),
+                                     truth, kPx);
+  EXPECT_GT(errors.worst.at("rho1"), 20.0) << "plain auto should have taken the band (the test shows nothing)";
 }
 
 TEST(RunLosses, ReDetectionRefusesEveryCandidateFarFromThePrediction) {

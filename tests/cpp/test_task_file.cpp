@@ -195,3 +195,27 @@ TEST(TaskFile, AdaptiveLambdaIsReadAndChecked) {
     EXPECT_EQ(e.key(), "control.lambda.slope");
   }
 }
+
+TEST(TaskFile, InitNearAndRoiAreReadAndChecked) {
+  const std::string head = "camera: {px: 800, py: 800, u0: 320, v0: 240}\nscene:\n  - {type: line, init: ";
+  const std::string tail = "}\ndesired_features: [0.1, 30]\ndesired_depth: 1\n";
+  const Task task = parseTask(head + "{auto: true, near: [[10, 20], [30, 40]], roi: [0, 0, 100, 200]}" + tail, "t.yaml", ".");
+  const auto &init = *std::get<LinePrimitive>(task.scene[0]).init;
+  EXPECT_TRUE(init.automatic());
+  ASSERT_EQ(init.near.size(), 2u);
+  EXPECT_EQ(init.near[1][0], 30);
+  ASSERT_TRUE(init.roi.has_value());
+  EXPECT_EQ((*init.roi)[3], 200);
+  for (const auto &[bad, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{auto: true, roi: [100, 0, 0, 200]}", "scene[0].init.roi"},
+           {"{auto: false, near: [[1, 2]]}", "scene[0].init.auto"},
+           {"{auto: true, near: [[1, 2, 3]]}", "scene[0].init.near"},
+           {"{auto: true, nearby: [[1, 2]]}", "scene[0].init.nearby"}}) {
+    try {
+      parseTask(head + bad + tail, "t.yaml", ".");
+      ADD_FAILURE() << bad << " must be refused";
+    } catch (const ConfigError &e) {
+      EXPECT_EQ(e.key().rfind(key, 0), 0u) << bad << ": " << e.what();
+    }
+  }
+}
