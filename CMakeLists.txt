@@ -17,10 +17,32 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-copy)
 
+# The Python module primservo._core (python/bindings). Optional, so that the
+# executable and the C++ tests build without Python's development files; ON
+# when scikit-build-core drives the build (`pip install .`).
+if(DEFINED SKBUILD)
+  set(primservo_python_default ON)
+else()
+  set(primservo_python_default OFF)
+endif()
+option(PRIMSERVO_BUILD_PYTHON "Build the Python extension module primservo._core" ${primservo_python_default})
+if(PRIMSERVO_BUILD_PYTHON)
+  # the static libraries end up inside a shared module
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(visp_ext)
 add_subdirectory(app)
+if(PRIMSERVO_BUILD_PYTHON)
+  add_subdirectory(python/bindings)
+endif()
 
-option(PRIMSERVO_BUILD_TESTS "Build the C++ tests" ON)
+if(DEFINED SKBUILD)
+  set(primservo_tests_default OFF)  # a wheel needs the module, not the tests
+else()
+  set(primservo_tests_default ON)
+endif()
+option(PRIMSERVO_BUILD_TESTS "Build the C++ tests" ${primservo_tests_default})
 if(PRIMSERVO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,0 +1,68 @@
+// The loops, in process: the same runSimulate / runRecorded the command line
+// calls (app/Commands.h), quiet, with the GIL released while they run.
+
+#include <optional>
+#include <stdexcept>
+
+#include <pybind11/stl.h>
+
+#include "Bindings.h"
+#include "Commands.h"
+#include "Task.h"
+
+namespace primservo::bindings {
+namespace {
+
+/// The command line maps std::invalid_argument to exit 2 (bad input): here it is a ConfigError.
+template <class Fn> int asBadInput(const std::string &source, Fn &&fn) {
+  try {
+    return fn();
+  } catch (const ConfigError &) {
+    throw;
+  } catch (const std::invalid_argument &error) {
+    throw ConfigError(source, "", error.what());
+  }
+}
+
+int simulate(const std::string &task_path, const std::string &out_dir, std::optional<int> iterations,
+             int save_frames, const std::string &video) {
+  SimulateOptions options;
+  options.task_path = task_path;
+  options.out_dir = out_dir;
+  options.iterations = iterations;
+  options.save_frames = save_frames;
+  options.video = video;
+  options.quiet = true;
+  return asBadInput(task_path, [&] { return runSimulate(options); });
+}
+
+int run(const std::string &task_path, const std::string &images, const std::string &out_dir, int first, int last,
+        int step, int save_frames, const std::string &video, bool skip_missing) {
+  RunOptions options;
+  options.task_path = task_path;
+  options.images = images;
+  options.out_dir = out_dir;
+  options.first = first;
+  options.last = last;
+  options.step = step;
+  options.save_frames = save_frames;
+  options.video = video;
+  options.skip_missing = skip_missing;
+  options.quiet = true;
+  return asBadInput(task_path, [&] { return runRecorded(options); });
+}
+
+}  // namespace
+
+void bindCommands(py::module_ &m) {
+  m.def("simulate", &simulate, py::arg("task_path"), py::arg("out_dir"), py::arg("iterations") = py::none(),
+        py::arg("save_frames") = 0, py::arg("video") = "", py::call_guard<py::gil_scoped_release>(),
+        "primservo simulate, in process; returns the exit status (0 done, 3 tracking lost)");
+  m.def("run", &run, py::arg("task_path"), py::arg("images"), py::arg("out_dir"), py::arg("first") = -1,
+        py::arg("last") = -1, py::arg("step") = 1, py::arg("save_frames") = 0, py::arg("video") = "",
+        py::arg("skip_missing") = false, py::call_guard<py::gil_scoped_release>(),
+        "primservo run, in process; returns the exit status (0 done, 3 tracking lost)");
+  m.attr("HAS_GEOMETRIC_SIMULATE") = false;
+}
+
+}  // namespace primservo::bindings
