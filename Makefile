@@ -11,7 +11,7 @@ DEMO_OUT ?= out/demo
 all: build
 
 setup:
-	@bash scripts/setup.sh
+	@JOBS=$(JOBS) bash scripts/setup.sh
 
 configure: setup
 	@mkdir -p $(BUILD)
@@ -47,4 +47,4 @@ bench: configure
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) build-python out

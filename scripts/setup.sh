@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian 12 machine lacks to build and test primservo:
 # the Debian packages of the C++ build, and a Python virtual environment in
-# .venv with the harness installed into it. Idempotent: when everything is
-# present it checks, prints one line, and downloads nothing.
+# .venv with the package primservo (its C++ extension primservo._core, built
+# by scikit-build-core) and the harness installed into it, editable.
+# Idempotent: when everything is present it checks, prints one line, and
+# downloads nothing; the extension is rebuilt (incrementally, in
+# build-python/) only when its C++ sources, CMake files or pyproject.toml changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +17,7 @@ APT_PACKAGES=(
   nlohmann-json3-dev   # summary.json, linkage --json
   libgtest-dev         # C++ tests
   python3-venv python3-pip
+  python3-dev          # Python.h for the extension module (Debian's python3)
 )
 
 missing=()
@@ -28,7 +32,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The venv is rebuilt only when pyproject.toml changed since it was made.
+# The package is (re)installed when what the extension is built from changed:
+# a stamp holds a hash of pyproject.toml, the CMake files, the C++ sources and
+# the list of Python files (an editable install maps the files it knew of).
 VENV=.venv
 STAMP=$VENV/.primservo-installed
 if [ -f pyproject.toml ]; then
@@ -36,11 +42,24 @@ if [ -f pyproject.toml ]; then
     echo "setup: creating the Python virtual environment in $VENV"
     python3 -m venv $VENV
   fi
-  if [ ! -f $STAMP ] || [ pyproject.toml -nt $STAMP ]; then
-    echo "setup: installing the Python harness into $VENV"
+  fingerprint=$( {
+    sha1sum pyproject.toml
+    find . -path ./build -prune -o -path ./build-python -prune -o -path ./.venv -prune -o -path ./out -prune -o \
+      \( -name CMakeLists.txt -o -name '*.cpp' -o -name '*.h' \) -type f -print | LC_ALL=C sort | xargs sha1sum
+    find python -name '*.py' -type f | LC_ALL=C sort
+  } | sha1sum | cut -d' ' -f1)
+  if [ ! -f $STAMP ] || [ "$(cat $STAMP)" != "$fingerprint" ]; then
+    echo "setup: building primservo._core and installing primservo + the harness into $VENV (editable)"
     $VENV/bin/python -m pip install -q --upgrade pip
-    $VENV/bin/python -m pip install -q -e '.[test]'
-    touch $STAMP
+    # the old harness-only distribution, if this venv has it, would shadow the new one
+    if $VENV/bin/python -m pip show -q primservo-harness >/dev/null 2>&1; then
+      $VENV/bin/python -m pip uninstall -q -y primservo-harness
+    fi
+    # build requirements in the venv: the editable install builds without isolation,
+    # so that build-python/ is reused and a rebuild compiles only what changed
+    $VENV/bin/python -m pip install -q 'scikit-build-core>=0.10' 'pybind11>=2.12'
+    CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} $VENV/bin/python -m pip install -q --no-build-isolation -e '.[test]'
+    echo "$fingerprint" > $STAMP
   fi
 fi
 echo "setup: ready (Debian packages present, $VENV up to date)"

@@ -38,9 +38,11 @@ def _plot(a):
 
 
 def _sweep(a):
-    from .runner import find_primservo
+    from .runner import IN_PROCESS, find_primservo, in_process_available
     from .sweep import sweep
-    csv_path, rows = sweep(a.spec, find_primservo(a.primservo), a.out, a.jobs, a.timeout, progress=not a.quiet)
+    # in process (the primservo module: no process per run) unless an executable is named
+    exe = IN_PROCESS if a.primservo is None and in_process_available() else find_primservo(a.primservo)
+    csv_path, rows = sweep(a.spec, exe, a.out, a.jobs, a.timeout, progress=not a.quiet)
     n_ok = sum(r.get("status") == "ok" for r in rows)
     print(f"{csv_path}: {len(rows)} runs, {n_ok} ok, {len(rows) - n_ok} failed")
     return 0
@@ -97,7 +99,8 @@ def build_parser():
     s.add_argument("spec")
     s.add_argument("--out", default=None)
     s.add_argument("--jobs", type=int, default=None, help="parallel runs (default: cores)")
-    s.add_argument("--primservo", default=None)
+    s.add_argument("--primservo", default=None,
+                   help="run this executable, one process per run (default: in process through the primservo module)")
     s.add_argument("--timeout", type=float, default=600)
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_sweep)

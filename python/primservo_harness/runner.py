@@ -1,4 +1,8 @@
-"""Finding and running the primservo executable."""
+"""Finding and running primservo: the executable, or the Python module in process.
+
+``exe=IN_PROCESS`` runs ``simulate`` / ``run`` through :mod:`primservo` (the same C++
+functions, no process per run, the GIL released while they run), which is what sweeps
+want. The harness's oracle never uses primservo: it stays independent."""
 from __future__ import annotations
 
 import os
@@ -32,8 +36,45 @@ def find_primservo(explicit=None):
                        f"or build {REPO_BUILD} (make demo)")
 
 
+IN_PROCESS = "in-process"
+
+
+def in_process_available():
+    """Whether the primservo module (with its C++ extension) can be imported."""
+    try:
+        import primservo  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _run_in_process(mode, task, out_dir, images):
+    """`primservo MODE` through the module, as a CompletedProcess (exit 2 for bad input, 1 else)."""
+    import primservo
+    cmd = [IN_PROCESS, mode, str(task), "--out", str(out_dir)]
+    try:
+        if mode == "simulate":
+            result = primservo.simulate(task, out=out_dir)
+        elif mode == "run":
+            result = primservo.run(task, images, out=out_dir)
+        else:
+            raise HarnessError(f"mode {mode}: in process only simulate and run")
+    except primservo.ConfigError as exc:
+        return subprocess.CompletedProcess(cmd, 2, "", f"primservo: error: {exc}")
+    except HarnessError:
+        raise
+    except Exception as exc:  # what the executable reports as exit 1
+        return subprocess.CompletedProcess(cmd, 1, "", f"primservo: error: {type(exc).__name__}: {exc}")
+    reason = result.summary.get("reason") or ""
+    return subprocess.CompletedProcess(cmd, result.exit_status, "", reason)
+
+
 def run_primservo(exe, mode, task, out_dir, images=None, timeout=None, extra=()):
-    """Run `primservo MODE TASK --out DIR [--images PATTERN]`; returns CompletedProcess."""
+    """Run `primservo MODE TASK --out DIR [--images PATTERN]`; returns CompletedProcess.
+    With ``exe=IN_PROCESS`` it runs in this process (``timeout`` and ``extra`` do not apply)."""
+    if str(exe) == IN_PROCESS:
+        Path(out_dir).mkdir(parents=True, exist_ok=True)
+        return _run_in_process(mode, task, out_dir, images)
     cmd = [str(exe), mode, str(task), "--out", str(out_dir)]
     if images:
         cmd += ["--images", str(images)]
