@@ -46,7 +46,7 @@ if [ -f pyproject.toml ]; then
     sha1sum pyproject.toml
     find . -path ./build -prune -o -path ./build-python -prune -o -path ./.venv -prune -o -path ./out -prune -o \
       \( -name CMakeLists.txt -o -name '*.cpp' -o -name '*.h' \) -type f -print | LC_ALL=C sort | xargs sha1sum
-    find python -name '*.py' -type f | LC_ALL=C sort
+    find python/primservo python/primservo_harness -name '*.py' -type f | LC_ALL=C sort
   } | sha1sum | cut -d' ' -f1)
   if [ ! -f $STAMP ] || [ "$(cat $STAMP)" != "$fingerprint" ]; then
     echo "setup: building primservo._core and installing primservo + the harness into $VENV (editable)"
