@@ -31,9 +31,11 @@ std::string modeName(InteractionMode mode) {
   return "desired";
 }
 
-class OwnLoopTask {
+/// A TaskFunction over GivenFeature pairs, with its secondary schedule: what
+/// primservo.TaskFunction is.
+class GivenFeaturesTask {
  public:
-  OwnLoopTask(double lambda, const std::string &interaction) : mode_(modeFromName(interaction)) {
+  GivenFeaturesTask(double lambda, const std::string &interaction) : mode_(modeFromName(interaction)) {
     setLambda(lambda);
     function_.setInteractionMode(mode_);
   }
@@ -49,7 +51,8 @@ class OwnLoopTask {
                               std::to_string(s_d.size()) + " features");
       angular[i] = true;
     }
-    const size_t first = size();
+    const size_t first = size_;
+    size_ += s_d.size();
     desired_.emplace_back(s_d.size(), angular);
     current_.emplace_back(s_d.size(), angular);
     desired_.back().set(s_d, L_d);
@@ -97,9 +100,9 @@ class OwnLoopTask {
   py::array_t<double> control(const Array &s_array, std::optional<Array> L_array, int iteration,
                               std::optional<Array> de1_dt_array) {
     if (current_.empty()) throw py::value_error("s: no feature added (add_feature first)");
-    const vpColVector s = toColVector(s_array, "s", static_cast<long>(size()));
+    const vpColVector s = toColVector(s_array, "s", static_cast<long>(size_));
     vpMatrix L;
-    if (L_array) L = toMatrix(*L_array, "L", static_cast<long>(size()), 6);
+    if (L_array) L = toMatrix(*L_array, "L", static_cast<long>(size_), 6);
     else if (mode_ != InteractionMode::Desired)
       throw py::value_error("L: interaction '" + modeName(mode_) + "' needs the current interaction matrix");
     unsigned row = 0;
@@ -129,11 +132,7 @@ class OwnLoopTask {
     return schedule_.weights();
   }
 
-  size_t size() const {
-    size_t n = 0;
-    for (const auto &f : desired_) n += const_cast<GivenFeature &>(f).dimension_s();
-    return n;
-  }
+  size_t size() const { return size_; }
   double lambda() const { return lambda_; }
   std::string interaction() const { return modeName(mode_); }
   TaskFunction &function() { return function_; }
@@ -157,6 +156,7 @@ class OwnLoopTask {
   InteractionMode mode_;
   double lambda_ = 0.5;
   std::deque<GivenFeature> current_, desired_;  // deque: stable addresses for the task's pointers
+  size_t size_ = 0;                              // stacked features k
   TrajectorySchedule schedule_;
   double dt_ = 0.04;
   bool weights_set_ = false;
@@ -165,26 +165,26 @@ class OwnLoopTask {
 }  // namespace
 
 void bindTaskFunction(py::module_ &m) {
-  py::class_<OwnLoopTask>(m, "TaskFunction")
+  py::class_<GivenFeaturesTask>(m, "TaskFunction")
       .def(py::init<double, const std::string &>(), py::arg("lambda_") = 0.5, py::arg("interaction") = "desired")
-      .def("add_feature", &OwnLoopTask::addFeature, py::arg("s_d"), py::arg("L_d"),
+      .def("add_feature", &GivenFeaturesTask::addFeature, py::arg("s_d"), py::arg("L_d"),
            py::arg("angles") = std::vector<size_t>{})
-      .def("set_W", &OwnLoopTask::setW, py::arg("W"))
-      .def("set_secondary", &OwnLoopTask::setSecondary, py::arg("segments"), py::arg("dt"))
-      .def("control", &OwnLoopTask::control, py::arg("s"), py::arg("L") = py::none(), py::arg("iteration") = 0,
+      .def("set_W", &GivenFeaturesTask::setW, py::arg("W"))
+      .def("set_secondary", &GivenFeaturesTask::setSecondary, py::arg("segments"), py::arg("dt"))
+      .def("control", &GivenFeaturesTask::control, py::arg("s"), py::arg("L") = py::none(), py::arg("iteration") = 0,
            py::arg("de1_dt") = py::none())
-      .def_property("lambda_", &OwnLoopTask::lambda, &OwnLoopTask::setLambda)
-      .def_property_readonly("interaction", &OwnLoopTask::interaction)
-      .def_property_readonly("dimension", &OwnLoopTask::size)
-      .def_property_readonly("desired_interaction_matrix", &OwnLoopTask::desiredInteraction)
-      .def_property_readonly("free_motion_projector", &OwnLoopTask::projector)
-      .def_property_readonly("secondary_weights", &OwnLoopTask::weights)
-      .def_property_readonly("error", [](OwnLoopTask &t) { return toNumpy(t.function().error()); })
-      .def_property_readonly("e1", [](OwnLoopTask &t) { return toNumpy(t.function().e1()); })
-      .def_property_readonly("e", [](OwnLoopTask &t) { return toNumpy(t.function().e()); })
-      .def_property_readonly("L", [](OwnLoopTask &t) { return toNumpy(t.function().L()); })
-      .def_property_readonly("W", [](OwnLoopTask &t) { return toNumpy(t.function().W()); })
-      .def_property_readonly("rank", [](OwnLoopTask &t) { return t.function().rank(); });
+      .def_property("lambda_", &GivenFeaturesTask::lambda, &GivenFeaturesTask::setLambda)
+      .def_property_readonly("interaction", &GivenFeaturesTask::interaction)
+      .def_property_readonly("dimension", &GivenFeaturesTask::size)
+      .def_property_readonly("desired_interaction_matrix", &GivenFeaturesTask::desiredInteraction)
+      .def_property_readonly("free_motion_projector", &GivenFeaturesTask::projector)
+      .def_property_readonly("secondary_weights", &GivenFeaturesTask::weights)
+      .def_property_readonly("error", [](GivenFeaturesTask &t) { return toNumpy(t.function().error()); })
+      .def_property_readonly("e1", [](GivenFeaturesTask &t) { return toNumpy(t.function().e1()); })
+      .def_property_readonly("e", [](GivenFeaturesTask &t) { return toNumpy(t.function().e()); })
+      .def_property_readonly("L", [](GivenFeaturesTask &t) { return toNumpy(t.function().L()); })
+      .def_property_readonly("W", [](GivenFeaturesTask &t) { return toNumpy(t.function().W()); })
+      .def_property_readonly("rank", [](GivenFeaturesTask &t) { return t.function().rank(); });
 }
 
 }  // namespace primservo::bindings
