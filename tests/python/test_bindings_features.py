@@ -66,7 +66,7 @@ def test_features_and_L_match_the_oracle(kind, seed):
     s_o, L_o = oracle(kind, cMo, prim)
     assert s.shape == s_o.shape and L.shape == (len(s), 6)
     np.testing.assert_allclose(s, s_o, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(L, L_o, rtol=1e-9, atol=1e-10)
+    np.testing.assert_allclose(L, L_o, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("kind,seed", CASES)
