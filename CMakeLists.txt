@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(visp_ext)
 add_subdirectory(app)
+add_subdirectory(tools)
 if(PRIMSERVO_BUILD_PYTHON)
   add_subdirectory(python/bindings)
 endif()
