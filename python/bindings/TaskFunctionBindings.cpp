@@ -68,6 +68,14 @@ class GivenFeaturesTask {
     function_.setLambda(lambda);
   }
 
+  /// λ(‖e‖∞) = (λ0 − λ∞) exp(−λ'0 ‖e‖∞ / (λ0 − λ∞)) + λ∞ (ViSP's vpAdaptiveGain), as control.lambda {zero, infinity, slope}.
+  void setAdaptiveGain(double zero, double infinity, double slope) {
+    if (!(zero > 0) || !(infinity > 0) || !(slope > 0))
+      throw py::value_error("lambda: zero, infinity and slope must be positive");
+    if (!(zero > infinity)) throw py::value_error("lambda: zero must be greater than infinity");
+    function_.setAdaptiveGain(vpAdaptiveGain(zero, infinity, slope));
+  }
+
   void setW(const Array &W) {
     function_.setW(toMatrix(W, "W", -1, 6));
     weights_set_ = false;
@@ -169,6 +177,8 @@ void bindTaskFunction(py::module_ &m) {
       .def(py::init<double, const std::string &>(), py::arg("lambda_") = 0.5, py::arg("interaction") = "desired")
       .def("add_feature", &GivenFeaturesTask::addFeature, py::arg("s_d"), py::arg("L_d"),
            py::arg("angles") = std::vector<size_t>{})
+      .def("set_adaptive_gain", &GivenFeaturesTask::setAdaptiveGain, py::arg("zero"), py::arg("infinity"),
+           py::arg("slope"))
       .def("set_W", &GivenFeaturesTask::setW, py::arg("W"))
       .def("set_secondary", &GivenFeaturesTask::setSecondary, py::arg("segments"), py::arg("dt"))
       .def("control", &GivenFeaturesTask::control, py::arg("s"), py::arg("L") = py::none(), py::arg("iteration") = 0,

@@ -32,6 +32,12 @@ class TaskFunction:
         Returns the index of the block's first row in the stacked s."""
         return self._core.add_feature(_f(s_d), _f(L_d), [int(i) for i in angles])
 
+    def set_adaptive_gain(self, zero: float, infinity: float, slope: float) -> None:
+        """A gain that depends on the error instead of a constant λ (task files:
+        ``control.lambda: {zero, infinity, slope}``): λ(x) = (λ0 − λ∞) exp(−λ'0 x / (λ0 − λ∞)) + λ∞
+        with x = ‖e‖∞, λ0 = ``zero`` (at e = 0), λ∞ = ``infinity``, λ'0 = ``slope``."""
+        self._core.set_adaptive_gain(float(zero), float(infinity), float(slope))
+
     def set_W(self, W: npt.ArrayLike) -> None:
         """W of eq. (10) (m×6, full row rank, Ker W = Ker L at s_d; checked at the next
         control); default W = L, which makes e1 = s − s_d."""

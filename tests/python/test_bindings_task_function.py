@@ -60,6 +60,21 @@ def test_the_secondary_schedule_is_eq_19_to_21():
     assert v[0] == pytest.approx(0.05, rel=1e-9)  # at e = 0 the free motion along x is V (eq. 21)
 
 
+def test_adaptive_gain_is_lambda_of_the_error_norm():
+    tf, s_d, L_d = cylinder_task()
+    tf.set_adaptive_gain(zero=4.0, infinity=0.4, slope=30.0)
+    for scale in (1e-4, 1e-2, 0.1):
+        s = s_d + scale * RNG.normal(size=4)
+        v = tf.control(s)
+        e = tf.e
+        x = np.abs(e).max()
+        lam = (4.0 - 0.4) * np.exp(-30.0 * x / (4.0 - 0.4)) + 0.4
+        np.testing.assert_allclose(v, -lam * e, atol=1e-12)
+        np.testing.assert_allclose(e, np.linalg.pinv(L_d) @ (s - s_d), atol=1e-12)  # eq. (9), (11) with W = L
+    with pytest.raises(ValueError, match="zero must be greater than infinity"):
+        tf.set_adaptive_gain(0.4, 4.0, 30.0)
+
+
 def test_current_interaction_uses_the_given_L():
     tf, s_d, L_d = cylinder_task(interaction="current")
     cMo = np.eye(4)
