@@ -36,6 +36,8 @@ void setDesiredFeatures(const Task &task, FeatureStack &stack) {
   for (size_t k = 0; k < stack.blocks.size(); ++k) {
     try {
       stack.blocks[k]->setDesiredFromPose(*task.cdMo);
+      // desired_depth with pose.desired: the same s_d, with that depth in L at s_d (a depth error).
+      if (task.desired_depth) stack.blocks[k]->setDesiredFromImage(stack.blocks[k]->desired(), *task.desired_depth);
     } catch (const std::exception &error) {  // vpException too: a degenerate view of the primitive
       throw ConfigError(task.source, "scene[" + std::to_string(k) + "]", error.what());
     }

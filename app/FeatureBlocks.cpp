@@ -71,11 +71,16 @@ class CylinderBlock : public FeatureBlock {
   void setDesiredFromPose(const vpHomogeneousMatrix &cdMo) override {
     buildCylinderLimbs(cylinder_, cdMo, desired_[0], desired_[1]);
   }
-  void setDesiredFromImage(const std::vector<double> &v, double) override {
+  /// `depth` is the distance from the optical centre to the axis (the paper's z_d): L at s_d is that
+  /// of the cylinder with this image scaled to that distance (axis point and radius scaled alike).
+  void setDesiredFromImage(const std::vector<double> &v, double depth) override {
     expectSize(v, 4, "a cylinder");
     desired_[0].setRhoTheta(v[0], v[1]);
     desired_[1].setRhoTheta(v[2], v[3]);
-    setPlanesFromLines(desired_);
+    const CylinderAxis axis = reconstructCylinderAxis(v[0], v[1], v[2], v[3], radius_);
+    const double scale = depth / axis.point.frobeniusNorm();
+    for (auto &limb : desired_)
+      setLimbPlane(limb, scale * axis.point[0], scale * axis.point[1], scale * axis.point[2], scale * radius_);
   }
   std::vector<double> fromGeometry(const vpHomogeneousMatrix &cMo) override {
     vpFeatureLine limbs[2];

@@ -236,6 +236,7 @@ int runRecorded(const RunOptions &options) {
       for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
+      outcome.record(k, row.s, row.s_d, v);
       const bool detection_frame = !seeds.empty();
       if (frames.wants(k, detection_frame)) {
         vpImage<vpRGBa> annotated;

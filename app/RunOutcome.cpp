@@ -14,22 +14,39 @@ void RunOutcome::tracked(int iteration, double err_norm, double convergence_thre
   iterations_done = iteration + 1;
 }
 
+void RunOutcome::record(int iteration, const std::vector<double> &s, const std::vector<double> &s_d,
+                        const vpColVector &v, const vpHomogeneousMatrix *cMo) {
+  std::vector<double> error(s.size());
+  for (size_t i = 0; i < s.size(); ++i) error[i] = s[i] - s_d.at(i);
+  history.iteration.push_back(iteration);
+  history.error.push_back(error);
+  history.velocity.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
+  if (cMo) history.cMo.push_back(*cMo);
+}
+
 nlohmann::json commonSummary(const Task &task, const ServoSession &session, const RunOutcome &outcome,
                              const std::string &mode, const std::string &task_path, const std::string &failure) {
   auto optional = [](const std::optional<int> &x) { return x ? nlohmann::json(*x) : nlohmann::json(); };
   nlohmann::json secondary = nlohmann::json::array();
   for (const auto &s : task.secondary)
     secondary.push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity}, {"from", s.from}, {"to", s.to}});
-  return {{"name", task.name},
+  JudgeInput judge;
+  judge.names = session.featureNames();
+  judge.s_d = session.s_d();
+  judge.threshold = task.control.convergence_threshold;
+  judge.segments = task.secondary;
+  judge.iterations_done = outcome.iterations_done;
+  judge.ended_cleanly = !outcome.lost_at && failure.empty();
+  if (!task.desired_features) judge.cdMo = task.cdMo;
+  judge.kernel = session.linkage().kernel();
+  const nlohmann::json criteria = judgeRun(outcome.history, judge);
+  nlohmann::json summary = {{"name", task.name},
           {"mode", mode},
           {"task_file", task_path},
           {"iterations", outcome.iterations_done},
           {"feature_names", session.featureNames()},
           {"desired_features", session.s_d()},
-          // Converged: below the threshold at some iteration and still below it at the end.
-          {"converged", outcome.convergence_iteration.has_value() && !outcome.lost_at && failure.empty() &&
-                            outcome.final_err < task.control.convergence_threshold},
-          {"convergence_iteration", optional(outcome.convergence_iteration)},
+          // Converged, convergence_iteration, phases, pose_error: see ConvergenceCriteria.h.
           {"convergence_threshold", task.control.convergence_threshold},
           {"final_err_norm", std::isfinite(outcome.final_err) ? nlohmann::json(outcome.final_err) : nlohmann::json()},
           {"tracking_lost", outcome.lost_at.has_value()},
@@ -40,6 +57,8 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}, {"iterations", task.control.iterations},
                        {"target_motion_estimation", task.control.target_motion.has_value()}}},
           {"secondary", secondary}};
+  summary.update(criteria);
+  return summary;
 }
 
 int finishRun(const RunOutcome &outcome, const std::string &out_dir, bool quiet, const std::string &loss_detail) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ConvergenceCriteria.h"
 #include "ServoSession.h"
 #include "Task.h"
 
@@ -25,6 +26,12 @@ struct RunOutcome {
   std::optional<int> lost_at;
   double final_err = NAN;
   std::string reason;
+  RunHistory history;  ///< what the criteria of ConvergenceCriteria.h judge
+
+  /// Records a tracked iteration for the criteria: s, s_d, the velocity applied
+  /// (simulate) or commanded (run), and the true pose cMo when it is known.
+  void record(int iteration, const std::vector<double> &s, const std::vector<double> &s_d, const vpColVector &v,
+              const vpHomogeneousMatrix *cMo = nullptr);
 
   /// Accounts for a tracked iteration and its ‖s − s_d‖.
   void tracked(int iteration, double err_norm, double convergence_threshold);

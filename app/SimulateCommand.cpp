@@ -150,6 +150,7 @@ int runSimulate(const SimulateOptions &options) {
       const vpColVector applied = saturated(robot, v);
       robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
       session.applied(k, applied);
+      outcome.record(k, row.s, row.s_d, applied, &cMo);
     }
   } catch (const std::exception &error) {
     progress.finish();
