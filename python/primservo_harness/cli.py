@@ -1,6 +1,6 @@
 """``primservo-harness``: the command line of the harness (parsing only; logic lives in the modules).
 
-Subcommands: generate, check, plot, sweep, linkage. Known errors (bad files, bad config,
+Subcommands: generate, check, plot, sweep, report, linkage. Known errors (bad files, bad config,
 no executable) print one line and exit 2; failed checks exit 1.
 """
 from __future__ import annotations
@@ -38,11 +38,20 @@ def _plot(a):
 
 
 def _sweep(a):
-    from .runner import find_primservo
     from .sweep import sweep
-    csv_path, rows = sweep(a.spec, find_primservo(a.primservo), a.out, a.jobs, a.timeout, progress=not a.quiet)
-    n_ok = sum(r.get("status") == "ok" for r in rows)
-    print(f"{csv_path}: {len(rows)} runs, {n_ok} ok, {len(rows) - n_ok} failed")
+    summary, interrupted = sweep(a.spec, a.out, workers=a.workers, scheduler=a.scheduler, runs=a.runs,
+                                 exe=a.primservo, quiet=a.quiet)
+    lo, hi = summary["rate_ci95"]
+    rate = summary["rate"]
+    print(f"{summary['converged']}/{summary['runs']} converged"
+          + ("" if rate is None else f" ({100 * rate:.1f} %, 95 % CI {100 * lo:.1f}-{100 * hi:.1f} %)")
+          + (f"; failures {summary['failures']}" if summary["failures"] else ""))
+    return 130 if interrupted else 0
+
+
+def _report(a):
+    from .study_report import write_report
+    print(write_report(a.dir))
     return 0
 
 
@@ -93,14 +102,19 @@ def build_parser():
     p.add_argument("--task", default=None, help="task file when summary.json has no task copy")
     p.set_defaults(func=_plot)
 
-    s = sub.add_parser("sweep", help="many simulate runs over a grid or random draws")
+    s = sub.add_parser("sweep", help="a Monte-Carlo study of a task on Dask (spec: see study_spec.py)")
     s.add_argument("spec")
-    s.add_argument("--out", default=None)
-    s.add_argument("--jobs", type=int, default=None, help="parallel runs (default: cores)")
+    s.add_argument("--out", default=None, help="study folder (default: the spec's out, else out/study-<task>)")
+    s.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: cores)")
+    s.add_argument("--scheduler", default=None, help="address of a running Dask scheduler (tcp://host:8786)")
+    s.add_argument("--runs", type=int, default=None, help="only the first N draws of the spec's sequence")
     s.add_argument("--primservo", default=None)
-    s.add_argument("--timeout", type=float, default=600)
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_sweep)
+
+    r = sub.add_parser("report", help="the HTML report page of a study folder")
+    r.add_argument("dir")
+    r.set_defaults(func=_report)
 
     k = sub.add_parser("linkage", help="the oracle's rank, kernel and linkage at s_d of a task")
     k.add_argument("task")

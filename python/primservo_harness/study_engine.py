@@ -1,0 +1,153 @@
+"""The study engine: every draw of a spec is a Dask task; results kept run by run.
+
+By default a ``LocalCluster`` of worker processes on this machine (one thread each: a run is
+CPU-bound); ``scheduler="tcp://host:8786"`` uses an existing cluster instead. Resumable: a run
+whose ``runs/<index>/result.json`` exists is not run again (the folder's ``study.json`` must
+belong to the same spec). Ctrl-C cancels what is queued, keeps every finished run and writes the
+tables of what is done.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from .runner import HarnessError, find_primservo
+from .study_results import write_tables
+from .study_runners import run_one
+from .study_spec import SpecError, load_spec
+
+
+class Progress:
+    """A one-line progress bar with rate and ETA on stderr."""
+
+    def __init__(self, total, done, quiet=False, stream=None):
+        self.total, self.done, self.failed = total, done, 0
+        self.start_done, self.t0 = done, time.time()
+        self.quiet, self.stream = quiet, stream or sys.stderr
+        self.show()
+
+    def add(self, failed):
+        self.done += 1
+        self.failed += bool(failed)
+        self.show()
+
+    def eta(self):
+        ran = self.done - self.start_done
+        if ran <= 0:
+            return None
+        return (time.time() - self.t0) / ran * (self.total - self.done)
+
+    def show(self):
+        if self.quiet:
+            return
+        w = 30
+        k = int(w * self.done / max(self.total, 1))
+        eta = self.eta()
+        eta_text = "--" if eta is None else f"{int(eta // 60)}m{int(eta % 60):02d}s"
+        self.stream.write(f"\rstudy [{'#' * k}{'.' * (w - k)}] {self.done}/{self.total} "
+                          f"({self.failed} not converged) ETA {eta_text}   ")
+        if self.done >= self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _open_folder(spec, out):
+    """Creates or checks DIR/study.json: resuming a folder made by another spec is refused."""
+    out.mkdir(parents=True, exist_ok=True)
+    meta_path = out / "study.json"
+    meta = {"spec": str(spec.path), "fingerprint": spec.fingerprint(), "runner": spec.runner, "mode": spec.mode}
+    if meta_path.exists():
+        old = json.loads(meta_path.read_text())
+        if old.get("fingerprint") != meta["fingerprint"]:
+            raise SpecError(f"{out}: holds a study of another spec ({old.get('spec')}); use another --out or delete it")
+    meta_path.write_text(json.dumps(meta, indent=1))
+    (out / "runs").mkdir(exist_ok=True)
+
+
+def _client(workers, scheduler):
+    from dask.distributed import Client, LocalCluster
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    if scheduler:
+        try:
+            return Client(scheduler, timeout="20s"), None
+        except (OSError, TimeoutError) as exc:
+            raise HarnessError(f"--scheduler {scheduler}: cannot connect ({exc})") from exc
+    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, exe=None, quiet=False):
+    """Runs (or resumes) a study; returns (summary dict, interrupted flag)."""
+    spec = load_spec(spec_path)
+    out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
+    _open_folder(spec, out)
+    if spec.runner == "executable":
+        exe = str(find_primservo(exe))
+    n = spec.total if runs is None else min(int(runs), spec.total)
+    if n < 1:
+        raise SpecError(f"--runs: expected >= 1, got {runs}")
+    draws = spec.draws(n)
+    results = {}
+    todo = []
+    for d in draws:
+        rj = out / "runs" / f"{d.index:05d}" / "result.json"
+        if rj.exists():
+            results[d.index] = json.loads(rj.read_text())
+        else:
+            todo.append(d)
+    progress = Progress(n, len(results), quiet)
+    interrupted = False
+    t0 = time.time()
+    if todo:
+        client, cluster = _client(workers, scheduler)
+        futures = {}
+        try:
+            from dask.distributed import as_completed
+            for d in todo:
+                run_dir = out / "runs" / f"{d.index:05d}"
+                shutil.rmtree(run_dir / "run", ignore_errors=True)  # a run cut short earlier starts afresh
+                job = {"index": d.index, "task": d.task, "run_dir": str(run_dir.resolve()), "runner": spec.runner,
+                       "mode": spec.mode, "timeout": spec.timeout, "exe": exe}
+                futures[client.submit(run_one, job, key=f"primservo-run-{spec.fingerprint()}-{d.index}",
+                                      pure=False)] = d
+            for fut in as_completed(list(futures)):
+                d = futures[fut]
+                try:
+                    res = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a worker-side failure is a result too
+                    res = {"run": d.index, "converged": False, "failure_class": "error",
+                           "reason": f"{type(exc).__name__}: {exc}"[:200]}
+                if res.get("interrupted"):  # stopped by a Ctrl-C that reached the run: not a result
+                    continue
+                res.update(values=d.values, redraws=d.redraws)
+                (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
+                results[d.index] = res
+                progress.add(not res.get("converged"))
+        except KeyboardInterrupt:
+            interrupted = True
+            client.cancel([f for f in futures if not f.done()], force=True)
+        finally:
+            try:
+                client.close(timeout=10)
+                if cluster is not None:
+                    cluster.close(timeout=10)
+            except Exception:  # noqa: BLE001 - closing after Ctrl-C may race with dying workers
+                pass
+    elapsed = time.time() - t0
+    ordered = [results[d.index] for d in draws if d.index in results]
+    summary = write_tables(ordered, out, spec, requested=n, elapsed_s=elapsed, workers=workers, scheduler=scheduler)
+    try:
+        from .study_report import write_report
+        write_report(out)
+    except Exception as exc:  # noqa: BLE001 - the tables are the result; the page is a convenience
+        print(f"study: report not written: {type(exc).__name__}: {exc}", file=sys.stderr)
+    if interrupted:
+        print(f"\nstudy: interrupted; {len(ordered)} of {n} runs finished and kept in {out} "
+              "(run the same command again to resume)", file=sys.stderr)
+    return summary, interrupted

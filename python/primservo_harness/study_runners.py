@@ -1,0 +1,148 @@
+"""One run of a study, on a Dask worker: write the task, simulate it, read the outcome, classify it.
+
+Runners (spec key ``runner``): ``executable`` runs ``primservo simulate`` (``--geometric`` with
+``mode: geometric``); ``python`` calls the in-process API ``primservo.simulate(task, out=...,
+geometric=...)`` when the ``primservo`` Python module is installed on the worker.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from pathlib import Path
+
+from . import taskfile as tf
+from .runner import HarnessError, find_primservo, run_primservo
+
+FAILURE_CLASSES = ("too slow", "diverged", "segment", "tracker lost", "false alarm", "initialisation", "error")
+# A loss is a false alarm when the tracked features were still this close to the ground truth (px, deg).
+FALSE_ALARM_PX = 2.0
+FALSE_ALARM_DEG = 1.0
+
+
+def _last_rows(log_path, n=2):
+    try:
+        with open(log_path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except (OSError, csv.Error):
+        return [], None
+    return rows[-n:], (rows[0] if rows else None)
+
+
+def _tracker_was_right(rows, px):
+    """Whether the last tracked row before the loss had s within the false-alarm tolerance of gt."""
+    tracked = [r for r in rows if r.get("tracked") in ("1", "true", "True")]
+    if not tracked:
+        return False
+    r = tracked[-1]
+    names = [k for k in r if k.startswith("s_")]
+    for k in names:
+        i = k[2:]
+        if f"gt_{i}" not in r:
+            return False
+        try:
+            d = abs(float(r[k]) - float(r[f"gt_{i}"]))
+        except ValueError:
+            return False
+        # angles and positions share a column naming; judge both against the tighter meaning
+        if d * px > FALSE_ALARM_PX and math.degrees(d) > FALSE_ALARM_DEG:
+            return False
+    return True
+
+
+def classify(exit_code, summary, run_dir, px=800.0):
+    """Failure class of a finished run ('' when converged); see FAILURE_CLASSES."""
+    if summary is None:
+        return "initialisation" if exit_code == 2 else "error"
+    if summary.get("converged"):
+        return ""
+    if exit_code == 2:
+        return "initialisation"
+    if summary.get("tracking_lost"):
+        if summary.get("lost_at") in (0, None):
+            return "initialisation"
+        rows, _ = _last_rows(Path(run_dir) / "log.csv", 3)
+        return "false alarm" if _tracker_was_right(rows, px) else "tracker lost"
+    if exit_code not in (0, None):
+        return "error"
+    phases = summary.get("phases") or []
+    if phases and phases[0].get("met") and any(not p.get("met") for p in phases[1:]):
+        return "segment"
+    final = summary.get("final_err_norm")
+    _, first = _last_rows(Path(run_dir) / "log.csv", 1)
+    try:
+        initial = float(first["err_norm"]) if first else math.nan
+    except (KeyError, ValueError):
+        initial = math.nan
+    if final is None or not math.isfinite(final) or (math.isfinite(initial) and final > initial):
+        return "diverged"
+    return "too slow"
+
+
+def _run_executable(task_path, run_dir, mode, timeout, exe):
+    exe = Path(exe) if exe and Path(exe).is_file() else find_primservo()
+    extra = ["-q"] + (["--geometric"] if mode == "geometric" else [])
+    proc = run_primservo(exe, "simulate", task_path, run_dir, timeout=timeout, extra=extra)
+    last = (proc.stderr or "").strip().splitlines()
+    return proc.returncode, (last[-1] if last else "")
+
+
+def _run_python(task_path, run_dir, mode, timeout, exe):
+    try:
+        import primservo  # the in-process API (ARCHITECTURE.md, second round)
+    except ImportError as exc:
+        raise HarnessError("runner: python needs the primservo Python module on the worker (pip install .)") from exc
+    try:
+        task = primservo.Task.load(str(task_path))
+    except ValueError as exc:  # primservo.ConfigError
+        return 2, str(exc)
+    try:
+        result = primservo.simulate(task, out=str(run_dir), geometric=(mode == "geometric"))
+    except Exception as exc:  # noqa: BLE001 - recorded with the run, never lost
+        return 1, f"{type(exc).__name__}: {exc}"
+    summ = getattr(result, "summary", {}) or {}
+    return (3 if summ.get("tracking_lost") else 0), summ.get("reason", "")
+
+
+RUNNERS = {"executable": _run_executable, "python": _run_python}
+
+
+def run_one(job):
+    """Runs one draw. ``job``: {index, task (dict), run_dir, runner, mode, timeout, exe}. Returns
+    the outcome dict (the worker writes only the run folder; the client keeps the results)."""
+    run_dir = Path(job["run_dir"])
+    run_dir.mkdir(parents=True, exist_ok=True)
+    task_path = tf.write_task(job["task"], run_dir / "task.yaml")
+    t0 = time.time()
+    try:
+        code, message = RUNNERS[job.get("runner", "executable")](task_path, run_dir / "run", job.get("mode", "rendered"),
+                                                               job.get("timeout"), job.get("exe"))
+    except HarnessError as exc:
+        code, message = None, str(exc)
+    wall = time.time() - t0
+    summary = None
+    sp = run_dir / "run" / "summary.json"
+    if sp.exists():
+        try:
+            summary = json.loads(sp.read_text())
+        except json.JSONDecodeError:
+            summary = None
+    s = summary or {}
+    pose = s.get("pose_error") or {}
+    px = float((job["task"].get("camera") or {}).get("px", 800.0))
+    return {
+        "run": job["index"],
+        "converged": bool(s.get("converged")),
+        "convergence_iteration": s.get("convergence_iteration"),
+        "final_err_norm": s.get("final_err_norm"),
+        "pose_error_mm": pose.get("translation_mm"),
+        "pose_error_deg": pose.get("rotation_deg"),
+        "tracking_lost": bool(s.get("tracking_lost")),
+        "lost_at": s.get("lost_at"),
+        "failure_class": classify(code, summary, run_dir / "run", px),
+        "exit_code": code,
+        "reason": (s.get("reason") or ("" if code == 0 else message) or "")[:200],
+        "wall_s": round(wall, 3),
+        "interrupted": bool(s.get("interrupted")),
+    }
