@@ -131,8 +131,9 @@ nlohmann::json judgeRun(const RunHistory &history, const JudgeInput &input) {
     const TrajectorySegment &segment = input.segments[j];
     if (segment.from >= input.iterations_done) continue;
     const int to = std::min(segment.to, input.iterations_done);
-    double worst = 0, worst_norm = 0, speed_sum = 0;
-    int count = 0;
+    double worst = 0, worst_norm = 0, speed_sum = 0, steady_sum = 0;
+    int count = 0, steady_count = 0;
+    const int steady_from = segment.from + (to - segment.from) / 2;
     for (size_t k = 0; k < n; ++k) {
       if (history.iteration[k] < segment.from || history.iteration[k] >= to) continue;
       const auto e = featureError(input.names, history.error[k]);
@@ -140,6 +141,7 @@ nlohmann::json judgeRun(const RunHistory &history, const JudgeInput &input) {
       worst_norm = std::max(worst_norm, norm(e));
       speed_sum += history.velocity[k][segment.axis];
       ++count;
+      if (history.iteration[k] >= steady_from) steady_sum += norm(e), ++steady_count;
     }
     const double speed_ratio = count > 0 && segment.velocity != 0 ? speed_sum / count / segment.velocity : NAN;
     const bool complete = count == to - segment.from;
@@ -151,6 +153,7 @@ nlohmann::json judgeRun(const RunHistory &history, const JudgeInput &input) {
                       {"met", met},
                       {"max_error_ratio", worst},
                       {"max_err_norm", worst_norm},
+                      {"steady_err_norm", steady_count > 0 ? nlohmann::json(steady_sum / steady_count) : nlohmann::json()},
                       {"speed_ratio", std::isfinite(speed_ratio) ? nlohmann::json(speed_ratio) : nlohmann::json()}});
     all_met = all_met && met;
   }

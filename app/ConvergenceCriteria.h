@@ -69,7 +69,8 @@ struct JudgeInput {
 };
 
 /// The summary.json keys of the criteria: `converged`, `convergence_iteration`,
-/// `feature_thresholds`, `phases` (vision, then one per segment reached) and
+/// `feature_thresholds`, `phases` (vision, then one per segment reached, with its largest
+/// ‖s − s_d‖, its mean over the segment's second half `steady_err_norm`, and its speed ratio) and
 /// `pose_error` ({translation_mm, rotation_deg} at the last iteration, or null).
 nlohmann::json judgeRun(const RunHistory &history, const JudgeInput &input);
 

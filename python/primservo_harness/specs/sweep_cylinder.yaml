@@ -1,11 +1,12 @@
-# Robustness of the paper's cylinder task (vision phase only): image noise,
-# a focal-length error of the controller's camera and a radius error of its
-# model, 3 x 3 x 3 = 27 runs of 250 iterations, two at a time.
+# The paper's cylinder task, vision phase only (the secondary schedule removed): image noise, a
+# focal-length error of the controller's camera and a radius error of its model, a 3 x 3 x 3 grid
+# of 27 runs of 250 iterations from the task's own start pose.
 task: ../../../data/tasks/cylinder.yaml
-mode: grid
-out: out/sweep-cylinder
+runs: 1
 iterations: 250
-parameters:
-  noise_sigma: [0, 2, 5]
-  focal_error: [0, 0.05, 0.1]
-  radius_error: [0, 0.1, 0.25]
+set: {secondary: []}
+grid:
+  render.noise_sigma: [0, 2, 5]
+  calibration.focal: [0, 0.05, 0.1]
+  calibration.radius: [0, 0.1, 0.25]
+report: {map: [calibration.focal, calibration.radius]}
