@@ -27,6 +27,7 @@ A spec (YAML)::
       control.lambda: {choice: [0.5, 1.0]}
     grid:                      # optional: every combination, `runs` draws in each cell
       render.noise_sigma: [0, 2, 5]
+      control.target_motion: [null, {alpha: 0.5, beta: 0.1, gamma: 0}]   # null: the key removed
     report: {map: [start.depth_factor, start.pan]}   # the failure map's two axes
 
 Distributions: a number (fixed), ``{uniform: [a, b]}``, ``{loguniform: [a, b]}`` (a, b > 0),
@@ -305,7 +306,14 @@ def build_task(spec, values, render_seed):
     for k, v in values.items():
         if not k.startswith(("start.", "calibration.")):
             try:
-                tf.set_key(raw, k, v)
+                if v is None:  # null: the key removed (e.g. a grid with and without control.target_motion)
+                    parent = raw
+                    for part in k.split(".")[:-1]:
+                        parent = parent.get(part, {}) if isinstance(parent, dict) else {}
+                    if isinstance(parent, dict):
+                        parent.pop(k.split(".")[-1], None)
+                    continue
+                tf.set_key(raw, k, copy.deepcopy(v))
             except (KeyError, IndexError, ValueError, TypeError) as exc:
                 raise SpecError(f"{spec.path}: parameters.{k}: cannot set it in the task ({exc})") from exc
     raw.setdefault("render", {})["seed"] = int(render_seed)

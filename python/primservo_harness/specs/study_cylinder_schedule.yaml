@@ -1,6 +1,9 @@
 # The paper's cylinder task with its secondary schedule (+5 cm/s on [200, 380), -5 cm/s on
 # [420, 630) along x): the vision phase and each segment judged apart (summary.json "phases").
 # The same start, calibration and noise distributions as study_cylinder.yaml; 1000 draws.
+# With the ∂ê1/∂t estimate of eq. 13 on (control.target_motion): under a calibration error
+# g = (1 + focal error)/(1 + radius error) the segments otherwise leak ≈ 0.07 |log g| into the
+# image error, above the paper's 2e-3 as soon as |log g| > 0.03 (README, "The leak").
 task: ../../../data/tasks/cylinder.yaml
 runs: 1000
 seed: 2027
@@ -16,6 +19,7 @@ calibration:
   principal_point: {normal: [0, 5]}
   radius: {normal: [0, 0.05]}
   depth: {loguniform: [0.75, 1.33]}
+set: {control.target_motion: {alpha: 0.5, beta: 0.1, gamma: 0.0}}
 parameters:
   render.noise_sigma: {uniform: [0, 4]}
 report: {map: [calibration.focal, calibration.radius]}
