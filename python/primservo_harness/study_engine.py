@@ -82,13 +82,28 @@ def _client(workers, scheduler):
     return Client(cluster), cluster
 
 
+def _check_runner(spec, exe):
+    """The runner the spec asks for exists here (else one line naming the key); returns the executable."""
+    if spec.runner == "python":
+        import importlib.util
+        if importlib.util.find_spec("primservo") is None:
+            raise SpecError(f"{spec.path}: runner: python needs the primservo Python module (pip install .)")
+        return None
+    exe = str(find_primservo(exe))
+    if spec.mode == "geometric":
+        import subprocess
+        help_text = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60).stdout
+        if "--geometric" not in help_text:
+            raise SpecError(f"{spec.path}: mode: geometric needs `primservo simulate --geometric`, which {exe} lacks")
+    return exe
+
+
 def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, exe=None, quiet=False):
     """Runs (or resumes) a study; returns (summary dict, interrupted flag)."""
     spec = load_spec(spec_path)
     out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
     _open_folder(spec, out)
-    if spec.runner == "executable":
-        exe = str(find_primservo(exe))
+    exe = _check_runner(spec, exe)
     n = spec.total if runs is None else min(int(runs), spec.total)
     if n < 1:
         raise SpecError(f"--runs: expected >= 1, got {runs}")

@@ -148,3 +148,22 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2
     assert res.stderr.strip().count("\n") == 0 and "runner" in res.stderr and "spec.yaml" in res.stderr
+
+
+def test_runner_and_mode_are_used_or_refused(tmp_path, primservo_exe):
+    help_text = subprocess.run([str(primservo_exe), "simulate", "--help"], capture_output=True, text=True).stdout
+    spec = small_spec(tmp_path, runs=1, iterations=5, mode="geometric")
+    if "--geometric" in help_text:
+        summary, _ = run_study(spec, tmp_path / "g", workers=1, exe=primservo_exe, quiet=True)
+        assert summary["runs"] == 1 and summary["mode"] == "geometric"
+    else:
+        with pytest.raises(SpecError, match="mode: geometric"):
+            run_study(spec, tmp_path / "g", workers=1, exe=primservo_exe, quiet=True)
+    import importlib.util
+    spec = small_spec(tmp_path, runs=1, iterations=5, runner="python", name="py.yaml")
+    if importlib.util.find_spec("primservo") is None:
+        with pytest.raises(SpecError, match="runner: python"):
+            run_study(spec, tmp_path / "p", workers=1, quiet=True)
+    else:
+        summary, _ = run_study(spec, tmp_path / "p", workers=1, quiet=True)
+        assert summary["runs"] == 1 and summary["failures"].get("error", 0) == 0
