@@ -12,6 +12,7 @@ import json
 import logging
 import os
 import shutil
+import signal
 import sys
 import time
 from pathlib import Path
@@ -77,9 +78,19 @@ def _client(workers, scheduler):
             return Client(scheduler, timeout="20s"), None
         except (OSError, TimeoutError) as exc:
             raise HarnessError(f"--scheduler {scheduler}: cannot connect ({exc})") from exc
-    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # The workers ignore SIGINT (they inherit it): a terminal's Ctrl-C reaches the whole process
+    # group, and only this process should act on it, by cancelling and closing the cluster.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster
+
+
+def _terminate_as_interrupt(signum, frame):
+    raise KeyboardInterrupt
 
 
 def _check_runner(spec, exe):
@@ -122,6 +133,7 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     if todo:
         client, cluster = _client(workers, scheduler)
         futures = {}
+        previous_term = signal.signal(signal.SIGTERM, _terminate_as_interrupt)  # SIGTERM stops as Ctrl-C does
         try:
             from dask.distributed import as_completed
             for d in todo:
@@ -148,6 +160,7 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
             interrupted = True
             client.cancel([f for f in futures if not f.done()], force=True)
         finally:
+            signal.signal(signal.SIGTERM, previous_term)
             try:
                 client.close(timeout=10)
                 if cluster is not None:

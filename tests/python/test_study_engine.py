@@ -167,3 +167,23 @@ def test_runner_and_mode_are_used_or_refused(tmp_path, primservo_exe):
     else:
         summary, _ = run_study(spec, tmp_path / "p", workers=1, quiet=True)
         assert summary["runs"] == 1 and summary["failures"].get("error", 0) == 0
+
+
+def test_ctrl_c_at_a_terminal_reaches_the_workers_too_and_stays_quiet(tmp_path, primservo_exe):
+    # A terminal sends SIGINT to the whole process group: the workers must leave it to the sweep.
+    spec = small_spec(tmp_path, runs=12, iterations=40)
+    out = tmp_path / "study"
+    proc = subprocess.Popen(HARNESS + ["sweep", str(spec), "--out", str(out), "--workers", "2", "--primservo",
+                                       str(primservo_exe)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        assert _wait_for(lambda: len(list(out.glob("runs/*/result.json"))) >= 2, 120), "no run finished"
+        os.killpg(proc.pid, signal.SIGINT)
+        _, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=10)
+    assert proc.returncode == 130 and "interrupted" in stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
+    assert len(rows(out)) == len(list(out.glob("runs/*/result.json"))) < 12
