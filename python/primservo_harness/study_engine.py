@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import logging
 import os
-import shutil
 import signal
 import sys
 import time
@@ -138,7 +137,6 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
             from dask.distributed import as_completed
             for d in todo:
                 run_dir = out / "runs" / f"{d.index:05d}"
-                shutil.rmtree(run_dir / "run", ignore_errors=True)  # a run cut short earlier starts afresh
                 job = {"index": d.index, "task": d.task, "run_dir": str(run_dir.resolve()), "runner": spec.runner,
                        "mode": spec.mode, "timeout": spec.timeout, "exe": exe}
                 futures[client.submit(run_one, job, key=f"primservo-run-{spec.fingerprint()}-{d.index}",

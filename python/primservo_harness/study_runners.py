@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import shutil
 import time
 from pathlib import Path
 
@@ -99,10 +100,13 @@ def _run_python(task_path, run_dir, mode, timeout, exe):
         return 2, str(exc)
     try:
         result = primservo.simulate(task, out=str(run_dir), geometric=(mode == "geometric"))
+    except ValueError as exc:  # primservo.ConfigError: bad input, as the executable's exit 2
+        return 2, str(exc)
     except Exception as exc:  # noqa: BLE001 - recorded with the run, never lost
         return 1, f"{type(exc).__name__}: {exc}"
     summ = getattr(result, "summary", {}) or {}
-    return (3 if summ.get("tracking_lost") else 0), summ.get("reason", "")
+    status = getattr(result, "exit_status", None)
+    return (status if status is not None else (3 if summ.get("tracking_lost") else 0)), summ.get("reason", "")
 
 
 RUNNERS = {"executable": _run_executable, "python": _run_python}
@@ -113,6 +117,7 @@ def run_one(job):
     the outcome dict (the worker writes only the run folder; the client keeps the results)."""
     run_dir = Path(job["run_dir"])
     run_dir.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(run_dir / "run", ignore_errors=True)  # a run cut short earlier starts afresh
     task_path = tf.write_task(job["task"], run_dir / "task.yaml")
     t0 = time.time()
     try:
