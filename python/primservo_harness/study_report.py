@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 FIGURES = ("failures.png", "convergence_iterations.png", "pose_errors.png", "failure_map.png")
 
@@ -69,6 +70,7 @@ def plot_pose_errors(ax_t, ax_r, rows):
             lo, hi = max(v.min(), 1e-3), max(v.max(), 2e-3)
             ax.hist(np.clip(v, lo, None), bins=np.geomspace(lo, hi * 1.01, 30), color="tab:green")
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
     return t, rot
