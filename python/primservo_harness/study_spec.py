@@ -164,6 +164,9 @@ def load_spec(path):
         _fail(path, "runs" if not isinstance(raw.get("runs", 1), int) else "seed", "expected a whole number")
     if runs < 1:
         _fail(path, "runs", f"expected >= 1, got {runs}")
+    if "iterations" in raw and (isinstance(raw["iterations"], bool) or not isinstance(raw["iterations"], int)
+                                or raw["iterations"] < 1):
+        _fail(path, "iterations", f"expected a whole number >= 1, got {raw['iterations']!r}")
     runner = raw.get("runner", "executable")
     if runner not in ("executable", "python"):
         _fail(path, "runner", f"expected executable or python, got {runner!r}")

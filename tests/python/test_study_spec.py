@@ -122,6 +122,8 @@ def test_shipped_study_specs_load():
     ({"runner": "ssh"}, "runner"),
     ({"mode": "fast"}, "mode"),
     ({"runs": 0}, "runs"),
+    ({"iterations": "many"}, "iterations"),
+    ({"visibility": {"margin": 3}}, "visibility"),
 ])
 def test_spec_errors_name_the_key(tmp_path, extra, key):
     with pytest.raises(SpecError) as e:
