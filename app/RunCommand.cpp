@@ -275,6 +275,7 @@ int runRecorded(const RunOptions &options) {
       row.s_d = session.s_d();
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
+      outcome.record(k, row.s, row.s_d, v);
       const bool detection_frame = !seeds.empty();
       if (frames.wants(k, detection_frame)) {
         vpImage<vpRGBa> annotated;

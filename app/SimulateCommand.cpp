@@ -160,6 +160,7 @@ int runSimulate(const SimulateOptions &options) {
       const vpColVector applied = command.appliedVector();
       robot.setVelocity(applied);
       session.applied(k, applied);
+      outcome.record(k, row.s, row.s_d, applied, &cMo);
       if (safety.mustStop(command, outcome, k)) break;
     }
   } catch (const std::exception &error) {
