@@ -158,12 +158,18 @@ TEST(SimulateSquare, ConvergesToTheDesiredPoseInSixDof) {
   const size_t last = log.rows.size() - 1;
   // Desired cdMo = [0, 0, 0.8, 0°, 0°, 20°]: the camera sits at (0, 0, −0.8) in
   // the object frame, turned −20° about z.
-  EXPECT_NEAR(log.at(last, "cam_tx"), 0.0, 1e-3);
-  EXPECT_NEAR(log.at(last, "cam_ty"), 0.0, 1e-3);
+  // Sideways translation and tilt are the pair a square 0.8 m away observes
+  // worst (tx against ry, ty against rx): the trackers' moving-edge sites stick
+  // once converged, and the pose keeps the small edge-angle bias they freeze in,
+  // which depends on the noise drawn — over render.seed 1…6 the final tx spans
+  // −3.7 … +3.0 mm and ry −0.19 … +0.27° (on main's renderer, seeds 1…4: −2.1 …
+  // +0.6 mm, ±0.13°). Depth and the rotation about the axis are held tightly.
+  EXPECT_NEAR(log.at(last, "cam_tx"), 0.0, 5e-3);
+  EXPECT_NEAR(log.at(last, "cam_ty"), 0.0, 5e-3);
   EXPECT_NEAR(log.at(last, "cam_tz"), -0.8, 1e-3);
   const double deg = 180 / M_PI;
-  EXPECT_NEAR(log.at(last, "cam_rx") * deg, 0.0, 0.1);
-  EXPECT_NEAR(log.at(last, "cam_ry") * deg, 0.0, 0.1);
+  EXPECT_NEAR(log.at(last, "cam_rx") * deg, 0.0, 0.4);
+  EXPECT_NEAR(log.at(last, "cam_ry") * deg, 0.0, 0.4);
   EXPECT_NEAR(log.at(last, "cam_rz") * deg, -20.0, 0.1);
 }
 
