@@ -81,10 +81,10 @@ with tempfile.TemporaryDirectory() as tmp:
     for _ in range(5):
         version.append(timed([primservo, "--version"]))
         floor.append(timed([f"{build}/bench/bench_startup_floor"]))
-    first = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/first", "-q", "--iterations", "1"])
-             for _ in range(5)]
-    with_files = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/files", "-q", "--iterations", "1",
-                         "--save-frames", "1"]) for _ in range(5)]
+    first = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/first{i}", "-q", "--iterations", "1"])
+             for i in range(5)]
+    with_files = [timed([primservo, "simulate", "data/tasks/cylinder.yaml", "--out", f"{tmp}/files{i}", "-q", "--iterations",
+                         "1", "--save-frames", "1"]) for i in range(5)]
 def libraries(path):
     return len(subprocess.run(["ldd", path], capture_output=True, text=True).stdout.strip().splitlines())
 
