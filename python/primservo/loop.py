@@ -62,7 +62,7 @@ def simulate(task: TaskLike, iterations: Optional[int] = None, out: Optional[Pat
         raise NotImplementedError("simulate(geometric=True): this primservo has no geometric simulate mode yet "
                                   "(primservo simulate --geometric); use geometric=False")
     with _task_file_and_out(task, out) as (path, folder):
-        status = _core.simulate(path, str(folder), iterations, save_frames, str(video) if video else "")
+        status = _core.simulate(path, str(folder), iterations, save_frames, str(video) if video else "", geometric)
         return Result.read(folder, status, keep=out is not None)
 
 

@@ -85,8 +85,6 @@ def test_bad_input_of_simulate_is_a_config_error_naming_the_dict(edit, key):
 def test_bad_arguments_of_simulate_and_run():
     with pytest.raises(primservo.ConfigError, match="iterations: expected a whole number >= 1"):
         primservo.simulate(CYLINDER, iterations=0)
-    with pytest.raises(NotImplementedError, match="geometric"):
-        primservo.simulate(CYLINDER, iterations=5, geometric=True)
     with pytest.raises(primservo.ConfigError, match="step"):
         primservo.run(CYLINDER, "nowhere/image.%04d.png", step=0)
 
@@ -141,3 +139,11 @@ def test_run_gives_the_executables_log(sequence, primservo_exe, tmp_path):
 def test_run_on_missing_images_is_a_config_error(sequence, tmp_path):
     with pytest.raises(primservo.ConfigError, match="image"):
         primservo.run(sequence["task"], tmp_path / "none.%04d.png")
+
+
+def test_geometric_simulate_gives_the_geometrys_features():
+    # simulate --geometric in process: no images; without feature noise s is the ground truth.
+    res = primservo.simulate(CYLINDER, iterations=250, geometric=True)
+    assert res.summary["geometric"] is True and res.summary["converged"]
+    for i in range(4):
+        assert np.allclose(res.log[f"s_{i}"], res.log[f"gt_{i}"], atol=1e-12)
