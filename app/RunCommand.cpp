@@ -17,6 +17,8 @@
 #include "FrameWriter.h"
 #include "ImageGeometry.h"
 #include "ImageSource.h"
+#include "LoopSafety.h"
+#include "OutputFolder.h"
 #include "Overlay.h"
 #include "Progress.h"
 #include "RunLog.h"
@@ -118,10 +120,12 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, b
 int runRecorded(const RunOptions &options) {
   const Task task = loadTask(options.task_path);
   checkRunnable(task);
-  ImageSource source({options.images, options.first, options.last, options.step, options.skip_missing});
+  ImageSource source({options.images, options.first, options.last, options.step, options.skip_missing,
+                      task.camera.width, task.camera.height, task.source});
   ServoSession session(task);
   session.setMotionKnown(false);  // open loop: jumps are measured against the previous frame
 
+  prepareOutputFolder(options.out_dir, options.force);
   RunLog log(options.out_dir, session.s_d().size(), false);
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
@@ -134,6 +138,7 @@ int runRecorded(const RunOptions &options) {
   nlohmann::json detected = nlohmann::json::array(), losses = nlohmann::json::array();
   nlohmann::json reinitialised = nlohmann::json::array();
   Progress progress("run", source.count(), options.quiet);
+  LoopSafety safety(task.control.max_velocity);
 
   auto summary = [&](const std::string &failure) {
     nlohmann::json j = commonSummary(task, session, outcome, "run", options.task_path, failure);
@@ -242,6 +247,7 @@ int runRecorded(const RunOptions &options) {
                       {frame, k, NAN, false, std::string("lost: ") + lost.what()}, false);
           frames.write(k, annotated, first_loss, frame);
         }
+        if (safety.mustStop(outcome, k)) break;
         ++lost_frames;
         if (!initialised && !options.quiet)
           std::cerr << "primservo: frame " << frame << " (iteration " << k << "): " << lost.what()
@@ -260,12 +266,12 @@ int runRecorded(const RunOptions &options) {
       start = Clock::now();
       v = session.control(k);
       control_times.add(microsecondsSince(start));
-      session.applied(k, v);
+      const SafeCommand command = safety.command(k, v, row);  // finite, within control.max_velocity
+      session.applied(k, command.appliedVector());
 
       row.err_norm = session.errorNorm();
       row.s = session.s();
       row.s_d = session.s_d();
-      for (int i = 0; i < 6; ++i) row.v[i] = v[i];
       log.write(row);
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
       const bool detection_frame = !seeds.empty();
@@ -278,12 +284,13 @@ int runRecorded(const RunOptions &options) {
         frames.write(k, annotated, detection_frame, frame);
       }
       progress.update(k, row.err_norm, session.phase(k));
+      if (safety.mustStop(command, outcome, k)) break;
     }
-    if (lost_frames > 0 && !outcome.lost_at) {  // the sequence ended before tracking came back
+    if (lost_frames > 0 && !outcome.stoppedEarly()) {  // the sequence ended before tracking came back
       const std::string reason = losses.empty() ? std::string("no frame") : losses.back().value("reason", std::string());
       outcome.lost(outcome.iterations_done - 1, reason + " (the sequence ended before re-detection)");
     }
-    if (!initialised && !outcome.lost_at) outcome.lost(outcome.iterations_done - 1, "never initialised");
+    if (!initialised && !outcome.stoppedEarly()) outcome.lost(outcome.iterations_done - 1, "never initialised");
   } catch (const std::exception &error) {
     progress.finish();
     summary(std::string("stopped by an error: ") + error.what());

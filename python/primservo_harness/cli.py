@@ -62,7 +62,12 @@ def _sweep(a):
     from .sweep import sweep
     # in process (the primservo module: no process per run) unless an executable is named
     exe = IN_PROCESS if a.primservo is None and in_process_available() else find_primservo(a.primservo)
-    csv_path, rows = sweep(a.spec, exe, a.out, a.jobs, a.timeout, progress=not a.quiet)
+    if exe == IN_PROCESS:
+        from primservo.loop import keeping_python_signal_handlers
+        with keeping_python_signal_handlers():  # runs in threads: put Ctrl-C back afterwards
+            csv_path, rows = sweep(a.spec, exe, a.out, a.jobs, a.timeout, progress=not a.quiet)
+    else:
+        csv_path, rows = sweep(a.spec, exe, a.out, a.jobs, a.timeout, progress=not a.quiet)
     n_ok = sum(r.get("status") == "ok" for r in rows)
     print(f"{csv_path}: {len(rows)} runs, {n_ok} ok, {len(rows) - n_ok} failed")
     return 0

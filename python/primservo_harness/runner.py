@@ -54,9 +54,9 @@ def _run_in_process(mode, task, out_dir, images):
     cmd = [IN_PROCESS, mode, str(task), "--out", str(out_dir)]
     try:
         if mode == "simulate":
-            result = primservo.simulate(task, out=out_dir)
+            result = primservo.simulate(task, out=out_dir, force=True)
         elif mode == "run":
-            result = primservo.run(task, images, out=out_dir)
+            result = primservo.run(task, images, out=out_dir, force=True)
         else:
             raise HarnessError(f"mode {mode}: in process only simulate and run")
     except primservo.ConfigError as exc:
@@ -70,12 +70,15 @@ def _run_in_process(mode, task, out_dir, images):
 
 
 def run_primservo(exe, mode, task, out_dir, images=None, timeout=None, extra=()):
-    """Run `primservo MODE TASK --out DIR [--images PATTERN]`; returns CompletedProcess.
-    With ``exe=IN_PROCESS`` it runs in this process (``timeout`` and ``extra`` do not apply)."""
+    """Run `primservo MODE TASK --out DIR [--images PATTERN] --force`; returns CompletedProcess.
+
+    The harness owns its run folders: ``--force`` lets a re-run replace the run
+    already there (primservo refuses a folder holding a run otherwise). With
+    ``exe=IN_PROCESS`` it runs in this process (``timeout`` and ``extra`` do not apply)."""
     if str(exe) == IN_PROCESS:
         Path(out_dir).mkdir(parents=True, exist_ok=True)
         return _run_in_process(mode, task, out_dir, images)
-    cmd = [str(exe), mode, str(task), "--out", str(out_dir)]
+    cmd = [str(exe), mode, str(task), "--out", str(out_dir), "--force"]
     if images:
         cmd += ["--images", str(images)]
     cmd += list(extra)
