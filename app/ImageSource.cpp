@@ -9,8 +9,8 @@
 #include <iostream>
 
 #include <visp3/core/vpException.h>
-#include <visp3/io/vpImageIo.h>
 
+#include "ImageFiles.h"
 #include "ImageHeader.h"
 #include "StderrCapture.h"
 #include "Task.h"
@@ -135,7 +135,7 @@ bool ImageSource::next(vpImage<unsigned char> &I) {
   const std::string file = fileOf(next_);
   StderrCapture capture;
   try {
-    vpImageIo::read(I, file);
+    imageFiles().read(I, file);
   } catch (const vpException &e) {
     const std::string printed = capture.restore();
     throw ConfigError(file, "", withDetail("cannot read the image (" + e.getStringMessage() + ")", printed));

@@ -41,6 +41,9 @@ class ServoSession {
   void track(const vpImage<unsigned char> &I);
   /// Updates s from the trackers as they are now (after reinitTracker()).
   void updateFeatures();
+  /// Updates s from measurements given in place of the trackers' (simulate
+  /// --geometric), one per primitive, through the same motion models.
+  void measure(const std::vector<ImageMeasurement> &measurements);
   /// A frame without measurement (tracking lost): predictions go one frame on.
   void coast();
   /// The measurement expected in the next frame (nothing before the first one).
@@ -74,6 +77,8 @@ class ServoSession {
 
  private:
   void restarted();
+  /// The last measurement of a primitive: its tracker's, or the one given to measure().
+  ImageMeasurement lastMeasurement(size_t primitive) const;
 
   const Task &task_;
   FeatureStack features_;
@@ -86,6 +91,7 @@ class ServoSession {
   std::vector<PrimitiveMotion> motion_;       ///< one motion model per primitive
   std::vector<ImageMeasurement> measured_;   ///< the trackers' last measurements, aligned to their predictions
   std::vector<bool> restart_motion_;         ///< primitive whose motion starts again at the next update
+  std::vector<ImageMeasurement> given_;      ///< measure()'s measurements, standing for the trackers' (--geometric)
   std::optional<TargetMotionEstimator> estimator_;
   vpColVector camera_rate_;  ///< W L⁺ L T_c of the velocity last applied
 };

@@ -1,20 +1,21 @@
 // `primservo simulate`: the closed loop on rendered images. Each iteration
 // renders the scene from the camera's pose, tracks it, computes T_c with the
-// task function and lets vpSimulatorCamera integrate it over dt.
+// task function and lets the simulated camera integrate it over dt.
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 
 #include <visp3/core/vpImageConvert.h>
-#include <visp3/robot/vpSimulatorCamera.h>
 
 #include "Cli.h"
 #include "Commands.h"
 #include "DesiredFeatures.h"
 #include "FrameWriter.h"
 #include "FeatureBlocks.h"
+#include "GeometricMeasurement.h"
 #include "LoopSafety.h"
 #include "OutputFolder.h"
 #include "Progress.h"
@@ -22,6 +23,7 @@
 #include "RunLog.h"
 #include "RunOutcome.h"
 #include "ServoSession.h"
+#include "SimulatedCamera.h"
 #include "Task.h"
 
 namespace primservo {
@@ -57,42 +59,49 @@ int runSimulate(const SimulateOptions &options) {
   // render.camera perturb them; the controller keeps the task's model.
   const CameraSpec &render_camera = task.render.camera ? *task.render.camera : task.camera;
   const std::vector<Primitive> &world = task.render.scene.empty() ? task.scene : task.render.scene;
-  Renderer renderer(world, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
+  std::optional<Renderer> renderer;
+  if (!options.geometric)
+    renderer.emplace(world, render_camera.cam, render_camera.width, render_camera.height, task.render.settings);
   FeatureStack truth = makeFeatureStack(world);
   setDesiredFeatures(task, truth);  // only as the reference the ground truth is aligned with
+  // --geometric: the measurements come from the true geometry (its own copy: the ground truth below stays exact).
+  FeatureStack sensed_world = makeFeatureStack(world);
+  setDesiredFeatures(task, sensed_world);
+  GeometricMeasurement geometric(sensed_world, task.render.settings.feature_noise, task.render.settings.seed);
 
   prepareOutputFolder(options.out_dir, options.force);
   RunLog log(options.out_dir, session.s_d().size(), true);
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
 
-  vpSimulatorCamera robot;
-  robot.setSamplingTime(task.control.dt);
+  SimulatedCamera robot(task.control.dt);
   robot.setPosition(task.cMo->inverse());  // the object frame is the world frame
-  // LoopSafety keeps every command within these: ViSP never has to saturate (nor print) again.
+  // LoopSafety keeps every command within these: the camera never has to saturate again.
   robot.setMaxTranslationVelocity(task.control.max_velocity.translation);
   robot.setMaxRotationVelocity(task.control.max_velocity.rotation);
-  robot.setVerbose(false);
   LoopSafety safety(task.control.max_velocity);
 
-  StageTimes render_times, track_times, control_times;
+  StageTimes render_times, track_times, control_times, log_times;
   RunOutcome outcome;
   Progress progress("simulate", task.control.iterations, options.quiet);
   auto summary = [&](const std::string &failure) {
     nlohmann::json j = commonSummary(task, session, outcome, "simulate", options.task_path, failure);
     j["timing_us"] = {{"render", render_times.summary()}, {"track", track_times.summary()},
-                      {"control", control_times.summary()}};
+                      {"control", control_times.summary()}, {"log", log_times.summary()}};
+    j["geometric"] = options.geometric;
     writeSummary(options.out_dir, j);
   };
 
   try {
     vpImage<unsigned char> I;
     for (int k = 0; k < task.control.iterations; ++k) {
-      vpHomogeneousMatrix cMo = robot.getPosition().inverse();  // cMw: the world is the object's frame at k = 0
+      vpHomogeneousMatrix cMo = robot.position().inverse();  // cMw: the world is the object's frame at k = 0
       if (task.target && k >= task.target->from) cMo = cMo * task.target->wMo((k - task.target->from) * task.control.dt);
       auto start = Clock::now();
-      renderer.render(cMo, I);
-      render_times.add(microsecondsSince(start));
+      if (!options.geometric) {
+        renderer->render(cMo, I);
+        render_times.add(microsecondsSince(start));
+      }
 
       LogRow row;
       row.iteration = k;
@@ -101,7 +110,9 @@ int runSimulate(const SimulateOptions &options) {
       vpColVector v(6, 0.0);
       start = Clock::now();
       try {
-        if (k == 0) {
+        if (options.geometric) {
+          session.measure(geometric.measure(cMo));
+        } else if (k == 0) {
           std::vector<TrackerSeed> seeds;
           for (const auto &primitive : world)
             seeds.push_back(seedFromGeometry(primitive, cMo, render_camera.cam, render_camera.width, render_camera.height));
@@ -120,7 +131,7 @@ int runSimulate(const SimulateOptions &options) {
         row.err_norm = NAN;
         row.ground_truth = truth.fromGeometry(cMo);
         log.write(row);
-        robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+        robot.setVelocity(v);
         safety.mustStop(outcome, k);  // a signal meanwhile is reported too
         break;
       }
@@ -133,10 +144,12 @@ int runSimulate(const SimulateOptions &options) {
       row.err_norm = session.errorNorm();
       row.s = session.s();
       row.s_d = session.s_d();
+      start = Clock::now();
       row.ground_truth = truth.fromGeometry(cMo);
       log.write(row);
+      log_times.add(microsecondsSince(start));
       outcome.tracked(k, row.err_norm, task.control.convergence_threshold);
-      if (frames.wants(k)) {
+      if (frames.wants(k) && !options.geometric) {
         vpImage<vpRGBa> annotated;
         vpImageConvert::convert(I, annotated);
         session.draw(annotated);
@@ -145,8 +158,9 @@ int runSimulate(const SimulateOptions &options) {
       progress.update(k, row.err_norm, session.phase(k));
 
       const vpColVector applied = command.appliedVector();
-      robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
+      robot.setVelocity(applied);
       session.applied(k, applied);
+      outcome.record(k, row.s, row.s_d, applied, &cMo);
       if (safety.mustStop(command, outcome, k)) break;
     }
   } catch (const std::exception &error) {
