@@ -30,7 +30,7 @@ template <class Fn> int asBadInput(const std::string &source, Fn &&fn) {
 }
 
 int simulate(const std::string &task_path, const std::string &out_dir, std::optional<int> iterations,
-             int save_frames, const std::string &video, bool force) {
+             int save_frames, const std::string &video, bool force, bool geometric) {
   SimulateOptions options;
   options.task_path = task_path;
   options.out_dir = out_dir;
@@ -38,6 +38,7 @@ int simulate(const std::string &task_path, const std::string &out_dir, std::opti
   options.save_frames = save_frames;
   options.video = video;
   options.force = force;
+  options.geometric = geometric;
   options.quiet = true;
   return asBadInput(task_path, [&] { return runSimulate(options); });
 }
@@ -63,14 +64,14 @@ int run(const std::string &task_path, const std::string &images, const std::stri
 
 void bindCommands(py::module_ &m) {
   m.def("simulate", &simulate, py::arg("task_path"), py::arg("out_dir"), py::arg("iterations") = py::none(),
-        py::arg("save_frames") = 0, py::arg("video") = "", py::arg("force") = false,
+        py::arg("save_frames") = 0, py::arg("video") = "", py::arg("force") = false, py::arg("geometric") = false,
         py::call_guard<py::gil_scoped_release>(),
         "primservo simulate, in process; returns the exit status (0 done, 3 stopped, 130/143 interrupted)");
   m.def("run", &run, py::arg("task_path"), py::arg("images"), py::arg("out_dir"), py::arg("first") = -1,
         py::arg("last") = -1, py::arg("step") = 1, py::arg("save_frames") = 0, py::arg("video") = "",
         py::arg("skip_missing") = false, py::arg("force") = false, py::call_guard<py::gil_scoped_release>(),
         "primservo run, in process; returns the exit status (0 done, 3 stopped, 130/143 interrupted)");
-  m.attr("HAS_GEOMETRIC_SIMULATE") = false;
+  m.attr("HAS_GEOMETRIC_SIMULATE") = true;
 }
 
 }  // namespace primservo::bindings

@@ -88,8 +88,8 @@ def simulate(task: TaskLike, iterations: Optional[int] = None, out: Optional[Pat
     ``exit_status`` 3), not raised; bad input raises :class:`ConfigError`; Ctrl-C ends the
     loop after the current row (zero velocity, ``interrupted`` in the summary) and raises
     KeyboardInterrupt.
-    ``geometric=True`` (features from the geometry, no rendering: ``simulate --geometric``)
-    needs a primservo built with that mode.
+    ``geometric=True`` is ``simulate --geometric``: features from the geometry (plus
+    ``render.feature_noise``), no rendering and no tracking.
     """
     task = Task.coerce(task)
     iterations = _whole(iterations, "iterations", 1)
@@ -99,7 +99,7 @@ def simulate(task: TaskLike, iterations: Optional[int] = None, out: Optional[Pat
                                   "(primservo simulate --geometric); use geometric=False")
     with _task_file_and_out(task, out) as (path, folder), keeping_python_signal_handlers():
         status = _core.simulate(path, str(folder), iterations, save_frames, str(video) if video else "",
-                                bool(force))
+                                bool(force), bool(geometric))
         return _finish(status, folder, keep=out is not None)
 
 

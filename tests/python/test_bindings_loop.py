@@ -85,8 +85,6 @@ def test_bad_input_of_simulate_is_a_config_error_naming_the_dict(edit, key):
 def test_bad_arguments_of_simulate_and_run():
     with pytest.raises(primservo.ConfigError, match="iterations: expected a whole number >= 1"):
         primservo.simulate(CYLINDER, iterations=0)
-    with pytest.raises(NotImplementedError, match="geometric"):
-        primservo.simulate(CYLINDER, iterations=5, geometric=True)
     with pytest.raises(primservo.ConfigError, match="step"):
         primservo.run(CYLINDER, "nowhere/image.%04d.png", step=0)
 
@@ -173,3 +171,14 @@ def test_ctrl_c_ends_the_loop_raises_keyboard_interrupt_and_leaves_python_its_ha
     with pytest.raises(KeyboardInterrupt):
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(1)  # the handler runs at once; never reached
+
+
+def test_geometric_simulate_gives_the_executables_log(primservo_exe, tmp_path):
+    exe_out = tmp_path / "exe"
+    res = subprocess.run([str(primservo_exe), "simulate", str(CYLINDER), "--geometric", "--iterations", "120",
+                          "--out", str(exe_out), "--quiet"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    result = primservo.simulate(CYLINDER, iterations=120, geometric=True)
+    assert_same_log(result.log, primservo.read_log(exe_out / "log.csv"))
+    # no tracker: the features are the geometry's
+    np.testing.assert_allclose(result.columns("s_"), result.columns("gt_"), atol=1e-12)
