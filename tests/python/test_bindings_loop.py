@@ -141,9 +141,44 @@ def test_run_on_missing_images_is_a_config_error(sequence, tmp_path):
         primservo.run(sequence["task"], tmp_path / "none.%04d.png")
 
 
-def test_geometric_simulate_gives_the_geometrys_features():
-    # simulate --geometric in process: no images; without feature noise s is the ground truth.
-    res = primservo.simulate(CYLINDER, iterations=250, geometric=True)
-    assert res.summary["geometric"] is True and res.summary["converged"]
-    for i in range(4):
-        assert np.allclose(res.log[f"s_{i}"], res.log[f"gt_{i}"], atol=1e-12)
+def test_an_out_holding_a_run_needs_force(tmp_path):
+    primservo.simulate(CYLINDER, iterations=3, out=tmp_path / "run")
+    with pytest.raises(primservo.ConfigError, match="holds another run"):
+        primservo.simulate(CYLINDER, iterations=4, out=tmp_path / "run")
+    result = primservo.simulate(CYLINDER, iterations=4, out=tmp_path / "run", force=True)
+    assert len(primservo.read_log(tmp_path / "run" / "log.csv")["iter"]) == len(result.log["iter"]) == 4
+
+
+def test_ctrl_c_ends_the_loop_raises_keyboard_interrupt_and_leaves_python_its_handler(tmp_path):
+    import os
+    import signal
+    import threading
+    import time
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt, match="interrupted by SIGINT"):
+            primservo.simulate(CYLINDER, out=tmp_path / "run")  # 630 iterations: seconds
+    finally:
+        timer.cancel()
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["interrupted"] is True
+    log = primservo.read_log(tmp_path / "run" / "log.csv")
+    assert 0 < len(log["iter"]) < 630 and all(log[v][-1] == 0.0 for v in ("v_x", "v_y", "v_z", "w_x", "w_y", "w_z"))
+    # the stop was forgotten once reported, and Python's own Ctrl-C is back
+    assert len(primservo.simulate(CYLINDER, iterations=5).log["iter"]) == 5
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(1)  # the handler runs at once; never reached
+
+
+def test_geometric_simulate_gives_the_executables_log(primservo_exe, tmp_path):
+    exe_out = tmp_path / "exe"
+    res = subprocess.run([str(primservo_exe), "simulate", str(CYLINDER), "--geometric", "--iterations", "120",
+                          "--out", str(exe_out), "--quiet"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    result = primservo.simulate(CYLINDER, iterations=120, geometric=True)
+    assert_same_log(result.log, primservo.read_log(exe_out / "log.csv"))
+    # no tracker: the features are the geometry's
+    np.testing.assert_allclose(result.columns("s_"), result.columns("gt_"), atol=1e-12)
