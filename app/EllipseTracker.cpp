@@ -22,6 +22,7 @@ constexpr double kRestartSizeFraction = 0.02;  // or this relative gap in n20 + 
 constexpr double kResampleFraction = 0.8;      // full ellipse: resample when fewer sites than this fraction are left
 constexpr double kMinVisibleFraction = 0.34;   // of the contour in view (vpMeEllipse needs a third of its sites, over 120°)
 constexpr int kArcSamples = 360;
+constexpr double kSeedGapPx = 10.0;           // an initialised ellipse this far from its seed's centre took something else
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -123,6 +124,15 @@ class EllipseTracker : public PrimitiveTracker {
     whole_ = true;
     measure(I);
     arc_ = visibleArc(toPixels(cam_, *measurement_.ellipse), I.getWidth(), I.getHeight());
+    if (seed.has_ellipse && seed.ellipse_points.size() < 5) {
+      // The moving edges must settle where the seed said: far from it, they
+      // took something else (another contour, the image border).
+      const PixelEllipse e = toPixels(cam_, *measurement_.ellipse);
+      const double gap = std::hypot(e.u - seed.ellipse_center.get_u(), e.v - seed.ellipse_center.get_v());
+      if (gap > kSeedGapPx)
+        throw TrackingLost("ellipse: the tracker settled " + std::to_string(static_cast<int>(gap)) +
+                           " px from where it was started: not the detected ellipse");
+    }
   }
 
   void track(const vpImage<unsigned char> &I, const TrackGuide &guide) override {

@@ -85,7 +85,7 @@ struct TrackerSpec {
   double min_site_fraction = 0.3;  ///< of the sites the visible extent should hold: fewer is a loss
   double max_residual_px = 3.0;    ///< median distance of the refined sites to the fit beyond which it is a loss
   int redetect_frames = 10;        ///< run: frames to try re-detection near the prediction after a loss before exit 3
-  double redetect_gate_px = 40;    ///< run: a re-detected primitive farther than this from the prediction is refused
+  double redetect_gate_px = 25;    ///< run: a re-detected primitive farther than this from the prediction is refused
 };
 
 struct RenderSpec {
