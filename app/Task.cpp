@@ -79,9 +79,12 @@ void checkVisible(const Task &task, const std::vector<Primitive> &scene, const v
     auto fail = [&](const std::string &what) { throw ConfigError(task.source, pose_key, what + " (" + where + ")"); };
     auto inFront = [&](const Vec3 &p) { return inCamera(cMo, p)[2] > 1e-6; };
     auto atLeastAPixel = [&](double size, double distance, const char *what) {
-      if (px * size / distance < 1.0)
-        fail(std::string("the ") + what + " would be less than a pixel wide in the image (" + std::to_string(size) +
-             " m seen from " + std::to_string(distance) + " m)");
+      if (px * size / distance < 1.0) {
+        std::ostringstream text;
+        text << "the " << what << " would be less than a pixel wide in the image (" << size << " m seen from "
+             << distance << " m)";
+        fail(text.str());
+      }
     };
     if (const auto *c = std::get_if<CylinderPrimitive>(&scene[k])) {
       const double distance = distanceToLine(camera_in_object, c->point, c->axis);

@@ -11,7 +11,7 @@ every broken contract (exit status 1 when there is one).
 Each case through the executable is a process start (0.1-0.5 s on a busy
 two-core machine); --in-process runs the C++ fuzz test (tests/cpp/
 test_fuzz_in_process.cpp: runCli() in one process, every 4th case through
-simulate too) with CASES / 4 mutations per task, in about a minute.
+simulate too) with CASES / (number of shipped tasks) mutations per task, in about a minute.
 """
 import argparse
 import json
@@ -36,13 +36,13 @@ def main():
     parser.add_argument("--in-process", action="store_true", help="run build/tests/test_fuzz_in_process instead")
     args = parser.parse_args()
 
+    tasks = sorted((REPO / "data" / "tasks").glob("*.yaml"))
     if args.in_process:
         import os
         import subprocess
-        env = dict(os.environ, PRIMSERVO_FUZZ_CASES_PER_TASK=str(-(-args.cases // 4)))
+        env = dict(os.environ, PRIMSERVO_FUZZ_CASES_PER_TASK=str(-(-args.cases // len(tasks))))
         return subprocess.run([str(REPO / "build" / "tests" / "test_fuzz_in_process")], env=env).returncode
 
-    tasks = sorted((REPO / "data" / "tasks").glob("*.yaml"))
     per_task = -(-args.cases // len(tasks))
     start = time.time()
     def progress(outcome, done, total):

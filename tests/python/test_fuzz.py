@@ -10,9 +10,9 @@ from primservo_harness import fuzz
 from conftest import TASKS
 
 # Each case is a process start (0.1-0.5 s: ViSP brings 270 shared libraries), so
-# 40 a task here; tests/cpp/test_fuzz_in_process.cpp runs 300 a task in-process
+# 20 a task here; tests/cpp/test_fuzz_in_process.cpp runs 300 a task in-process
 # and scripts/fuzz.py the long runs.
-CASES_PER_TASK = int(os.environ.get("PRIMSERVO_FUZZ_CASES", "40"))
+CASES_PER_TASK = int(os.environ.get("PRIMSERVO_FUZZ_CASES", "20"))
 
 
 def test_mutated_shipped_tasks_keep_the_contract(primservo_exe):
