@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <new>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <gsl/gsl_errno.h>
@@ -9,6 +10,7 @@
 
 #include "Commands.h"
 #include "LinkageCommand.h"
+#include "QuietStdoutFd.h"
 #include "Task.h"
 
 namespace primservo {
@@ -79,8 +81,10 @@ template <class Fn> int guarded(Fn &&fn) {
 }  // namespace
 
 int runLinkage(const LinkageOptions &options, std::ostream &out) {
+  std::optional<QuietStdoutFd> quiet(std::in_place);  // no library chatter while computing
   const Task task = loadTask(options.task_path);
   const TaskLinkage linkage = computeTaskLinkage(task);
+  quiet.reset();
   if (options.json) printLinkageJson(linkage, out);
   else printLinkage(task, linkage, out);
   out.flush();
@@ -162,6 +166,7 @@ int runCli(int argc, char **argv) {
   }
   ResultsOnlyStdout stdout_guard;
   if (*linkage_cmd) return guarded([&] { return runLinkage(linkage, stdout_guard.results()); });
+  QuietStdoutFd quiet;  // simulate and run print nothing on stdout
   if (*simulate_cmd) return guarded([&] { return runSimulate(simulate); });
   return guarded([&] { return runRecorded(run); });
 }

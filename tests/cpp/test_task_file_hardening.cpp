@@ -193,3 +193,14 @@ TEST(TaskFileHardening, ANonFiniteInteractionMatrixNamesTheFileAndTheKey) {
     EXPECT_NE(std::string(error.what()).find("some/task.yaml"), std::string::npos) << error.what();
   }
 }
+
+TEST(TaskFileHardening, WhatViSpPrintsThroughCStdioStaysOffStdout) {
+  // Found by scripts/fuzz.py: ViSP printed "Degenerate case: the image of the
+  // straight line is a point!" with printf before the error, on stdout.
+  const Case c{"square_touching",
+               kCam + "scene:\n  - {type: square, center: [0, 0, 0], normal: [0, 0, 1], side: 0.2}\n"
+                      "pose: {desired: [0, 0, 8.0e-05, 0, 0, 20], initial: [0, 0, 1, 0, 0, 20]}\n",
+               "scene[0]"};
+  expectRejected(c);
+  expectRejected(c, "simulate --out " + ::testing::TempDir() + "never_written");
+}
