@@ -40,7 +40,12 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"saturated_iterations", outcome.saturated_count},
           {"rank", session.linkage().rank},
           {"linkage", session.linkage().name},
-          {"control", {{"lambda", task.control.lambda}, {"dt", task.control.dt}, {"iterations", task.control.iterations},
+          {"control", {{"lambda", task.control.adaptive_lambda
+                                      ? nlohmann::json{{"zero", (*task.control.adaptive_lambda)[0]},
+                                                       {"infinity", (*task.control.adaptive_lambda)[1]},
+                                                       {"slope", (*task.control.adaptive_lambda)[2]}}
+                                      : nlohmann::json(task.control.lambda)},
+                       {"dt", task.control.dt}, {"iterations", task.control.iterations},
                        {"target_motion_estimation", task.control.target_motion.has_value()},
                        {"max_velocity", {task.control.max_velocity.translation,
                                          task.control.max_velocity.rotation * 180.0 / M_PI}}}},

@@ -118,7 +118,18 @@ ControlSpec readControl(const Reader &r) {
   if (!r.node().IsDefined()) return c;
   r.onlyKeys({"lambda", "interaction", "dt", "iterations", "convergence_threshold", "W", "target_motion",
               "max_velocity"});
-  c.lambda = r.number("lambda", c.lambda, Range::positive(100));
+  if (r.has("lambda") && r.node()["lambda"].IsMap()) {
+    // λ(‖e‖∞) of ViSP's vpAdaptiveGain: λ(0) = zero, λ(∞) = infinity, λ'(0) = slope.
+    const Reader g = r.child("lambda");
+    g.onlyKeys({"zero", "infinity", "slope"});
+    const double zero = g.number("zero", Range::positive(100)), infinity = g.number("infinity", Range::positive(100));
+    const double slope = g.number("slope", Range::positive(1e6));
+    if (!(infinity < zero)) g.fail("infinity", "must be below lambda.zero (the gain far from convergence is the lower one)");
+    c.adaptive_lambda = std::array<double, 3>{zero, infinity, slope};
+    c.lambda = zero;
+  } else {
+    c.lambda = r.number("lambda", c.lambda, Range::positive(100));
+  }
   const std::string interaction = r.text("interaction", "desired");
   if (interaction == "desired") c.interaction = InteractionMode::Desired;
   else if (interaction == "current") c.interaction = InteractionMode::Current;
