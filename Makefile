@@ -11,7 +11,7 @@ DEMO_OUT ?= out/demo
 all: build
 
 setup:
-	@bash scripts/setup.sh
+	@JOBS=$(JOBS) bash scripts/setup.sh
 
 configure: setup
 	@mkdir -p $(BUILD)
@@ -43,8 +43,8 @@ demo: app
 	@bash scripts/demo.sh $(PRIMSERVO) $(DEMO_OUT)
 
 bench: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target primservo test_renderer
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo bench_render bench_control bench_tracking bench_startup_floor
 	@bash scripts/bench.sh $(PRIMSERVO)
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) build-python out

@@ -21,6 +21,7 @@ struct SimulateOptions {
   bool quiet = false;
   std::optional<int> iterations;  ///< overrides control.iterations
   bool force = false;             ///< replace a run already in out_dir (OutputFolder.h)
+  bool geometric = false;  ///< features from the geometry (+ render.feature_noise): no rendering, no tracking
 };
 
 struct RunOptions {

@@ -7,9 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include <opencv2/videoio.hpp>
-#include <visp3/core/vpImageConvert.h>
-
+#include "ImageFiles.h"
 #include "ImageSource.h"
 #include "StderrCapture.h"
 #include "Task.h"
@@ -22,7 +20,7 @@ const char *const kKey = "--images";
 }  // namespace
 
 struct ImageSource::Video {
-  cv::VideoCapture capture;
+  std::unique_ptr<VideoInput> capture{imageFiles().new_video_input()};  ///< cv::VideoCapture, in the plugin
   long announced = -1;        ///< frame count of the container (-1: unknown)
   long position = 0;          ///< index of the next frame the capture would decode
   bool first_pending = true;  ///< openVideo() already decoded the first frame
@@ -31,15 +29,12 @@ struct ImageSource::Video {
   /// Decodes frame `index` (skipping frames before it); false when it cannot.
   bool read(long index, vpImage<unsigned char> &I) {
     while (position < index) {
-      if (!capture.grab()) return false;
+      if (!capture->grab()) return false;
       ++position;
     }
-    cv::Mat frame;
-    const bool ok = capture.read(frame) && !frame.empty();
+    const bool ok = capture->read(I);
     ++position;
-    if (!ok) return false;
-    vpImageConvert::convert(frame, I);
-    return I.getSize() > 0;
+    return ok && I.getSize() > 0;
   }
 };
 
@@ -61,16 +56,12 @@ void ImageSource::openVideo() {
   if (!std::filesystem::is_regular_file(options_.images)) throw ConfigError(options_.images, kKey, "no such video file");
   video_ = std::make_unique<Video>();
   StderrCapture capture;
-  bool opened = false;
-  try {
-    opened = video_->capture.open(options_.images);
-  } catch (const cv::Exception &) {
-  }
+  const bool opened = video_->capture->open(options_.images);
   if (!opened) {
     const std::string printed = capture.restore();
     throw ConfigError(options_.images, kKey, withDetail("cannot read the video", printed));
   }
-  const double count = video_->capture.get(cv::CAP_PROP_FRAME_COUNT);
+  const double count = video_->capture->frameCount();
   video_->announced = count >= 1 && count < 1e9 ? static_cast<long>(count) : -1;
   first_ = options_.first >= 0 ? options_.first : 0;
   last_ = options_.last >= 0 ? options_.last : (video_->announced > 0 ? video_->announced - 1 : 1000000000L);

@@ -84,9 +84,22 @@ void ServoSession::coast() {
 }
 
 void ServoSession::updateFeatures() {
+  std::vector<ImageMeasurement> measurements;
+  for (const auto &tracker : trackers_) measurements.push_back(tracker->measurement());
+  given_.clear();
+  measure(measurements);
+  given_.clear();
+}
+
+ImageMeasurement ServoSession::lastMeasurement(size_t primitive) const {
+  return given_.empty() ? trackers_[primitive]->measurement() : given_[primitive];
+}
+
+void ServoSession::measure(const std::vector<ImageMeasurement> &measurements) {
+  given_ = measurements;
   try {
     for (size_t k = 0; k < trackers_.size(); ++k) {
-      const ImageMeasurement m = trackers_[k]->measurement();
+      const ImageMeasurement &m = measurements.at(k);
       features_.blocks[k]->setCurrentFromImage(m);
       if (restart_motion_[k]) {
         motion_[k].restart(m);
@@ -133,11 +146,12 @@ void ServoSession::applied(int iteration, const vpColVector &v) {
   // at the current features with the depth from the image.
   for (size_t k = 0; k < trackers_.size(); ++k) {
     try {
-      std::vector<double> change = features_.blocks[k]->measurementRate(trackers_[k]->measurement(), v);
-      const ImageMeasurement aligned = alignToReference(trackers_[k]->measurement(), measured_[k]);
+      const ImageMeasurement last = lastMeasurement(k);
+      std::vector<double> change = features_.blocks[k]->measurementRate(last, v);
+      const ImageMeasurement aligned = alignToReference(last, measured_[k]);
       // measurementRate() speaks of the trackers' representation: follow any flip to the filter's.
       for (size_t l = 0; l < aligned.lines.size() && 2 * l < change.size(); ++l)
-        if (aligned.lines[l].rho != trackers_[k]->measurement().lines[l].rho) change[2 * l] = -change[2 * l];
+        if (aligned.lines[l].rho != last.lines[l].rho) change[2 * l] = -change[2 * l];
       for (auto &c : change) c *= task_.control.dt;
       motion_[k].addKnownChange(change);
     } catch (const std::exception &) {

@@ -230,7 +230,7 @@ RenderSpec readRender(const Reader &r) {
   RenderSpec spec;
   if (!r.node().IsDefined()) return spec;
   r.onlyKeys({"noise_sigma", "blur_sigma", "seed", "background", "textured_background", "light_gradient", "camera",
-              "scene"});
+              "scene", "feature_noise"});
   auto &s = spec.settings;
   s.noise_sigma = r.number("noise_sigma", s.noise_sigma, Range{0, 64});
   s.blur_sigma = r.number("blur_sigma", s.blur_sigma, Range{0, 10});
@@ -238,6 +238,7 @@ RenderSpec readRender(const Reader &r) {
   s.background = r.number("background", s.background, Range{0, 255});
   s.textured_background = r.flag("textured_background", s.textured_background);
   s.light_gradient = r.number("light_gradient", s.light_gradient, Range::symmetric(255));
+  s.feature_noise = r.number("feature_noise", s.feature_noise, Range{0, 1});  // simulate --geometric, feature units
   return spec;
 }
 
