@@ -54,9 +54,9 @@ def _run_in_process(mode, task, out_dir, images):
     cmd = [IN_PROCESS, mode, str(task), "--out", str(out_dir)]
     try:
         if mode == "simulate":
-            result = primservo.simulate(task, out=out_dir)
+            result = primservo.simulate(task, out=out_dir, force=True)
         elif mode == "run":
-            result = primservo.run(task, images, out=out_dir)
+            result = primservo.run(task, images, out=out_dir, force=True)
         else:
             raise HarnessError(f"mode {mode}: in process only simulate and run")
     except primservo.ConfigError as exc:
