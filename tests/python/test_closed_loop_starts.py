@@ -3,7 +3,8 @@ start move the image faster than the search range; the trackers, placed where th
 own motion (L T_c dt, eq. 3) says the primitive will be, must not lose it. Starts are drawn
 as in the issue's study: lateral ±10 cm, depth ×0.7–×1.5, camera rotations ±15° about its own
 centre, focal-length and radius errors ±20 %, noise σ = 2; only starts with the object fully
-in view are kept. Seeded: the same draws every run."""
+in view are kept. Seeded: the same draws every run. The close, panned corner of the
+cylinder is where the tracker without a motion model lost 4 of these 20 starts."""
 import json
 import subprocess
 
@@ -89,11 +90,25 @@ def start_tasks(kind, rng, n):
     return tasks
 
 
-@pytest.mark.parametrize("kind", ["cylinder", "sphere"])
-def test_random_starts_lose_no_tracking_with_default_tracker_settings(primservo_exe, tmp_path, kind):
-    rng = np.random.default_rng(8 if kind == "cylinder" else 9)
+def hard_starts(kind, seed, n):
+    """Starts in the close, panned corner only (the hard one of each drawn pair)."""
+    rng = np.random.default_rng(seed)
+    return [start_tasks(kind, rng, 2)[1] for _ in range(n)]
+
+
+# (kind, starts): mixed draws for both tasks, and for the cylinder 20 starts in the
+# corner where the tracker before issue 8 (no motion model) lost 7 of the first 30
+# of these draws at its first steps; with the motion model none is lost.
+CASES = [("cylinder", lambda: start_tasks("cylinder", np.random.default_rng(8), RUNS_PER_TASK)),
+         ("sphere", lambda: start_tasks("sphere", np.random.default_rng(9), RUNS_PER_TASK)),
+         ("cylinder-close-panned", lambda: hard_starts("cylinder", 21, 20))]
+
+
+@pytest.mark.parametrize("name,starts", CASES, ids=[c[0] for c in CASES])
+def test_random_starts_lose_no_tracking_with_default_tracker_settings(primservo_exe, tmp_path, name, starts):
     failures = []
-    for k, task in enumerate(start_tasks(kind, rng, RUNS_PER_TASK)):
+    tasks = starts()
+    for k, task in enumerate(tasks):
         task.pop("tracker", None)  # the defaults
         path = tmp_path / f"start{k}.yaml"
         path.write_text(yaml.safe_dump(task))
@@ -103,4 +118,4 @@ def test_random_starts_lose_no_tracking_with_default_tracker_settings(primservo_
         summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").exists() else {}
         if p.returncode != 0 or summary.get("tracking_lost"):
             failures.append((k, task["pose"]["initial"], p.returncode, summary.get("reason", p.stderr.strip())))
-    assert not failures, f"{len(failures)}/{RUNS_PER_TASK} starts lost: {failures}"
+    assert not failures, f"{len(failures)}/{len(tasks)} starts lost: {failures}"
