@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
@@ -44,10 +45,13 @@ Log readLog(const std::string &dir) {
   return log;
 }
 
-/// A shipped task with its render line replaced.
+/// A shipped task with its render line replaced, in a file of its own: ctest
+/// runs the tests of this file in parallel processes, which must not share it.
 std::string taskWithRender(const std::string &shipped, const std::string &render) {
   const std::string text = readFile(shippedTask(shipped));
-  return writeTask(shipped + "_geometric", std::regex_replace(text, std::regex("render: .*"), "render: " + render));
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string name = shipped + "_geometric_" + test + "_" + std::to_string(std::hash<std::string>{}(render));
+  return writeTask(name, std::regex_replace(text, std::regex("render: .*"), "render: " + render));
 }
 
 std::string simulateGeometric(const std::string &task_path, const std::string &name) {
