@@ -27,6 +27,7 @@ struct SafeCommand {
   std::array<double, 6> applied{};    ///< what is sent: finite, within the limits
   bool saturated = false;             ///< applied = commanded scaled down
   bool finite = true;                 ///< false: T_c had a NaN or an infinity, applied is zero
+  bool stop = false;                  ///< a stop was requested before this row: applied is zero
   vpColVector appliedVector() const;
 };
 

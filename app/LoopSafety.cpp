@@ -7,6 +7,7 @@ SafeCommand LoopSafety::command(int iteration, const vpColVector &T_c, LogRow &r
   if (StopRequest::requested()) {
     command.applied = {};  // the last command of an interrupted run is zero
     command.saturated = false;
+    command.stop = true;
   }
   row.v = command.applied;
   row.v_cmd = command.commanded;
@@ -20,6 +21,9 @@ bool LoopSafety::mustStop(const SafeCommand &command, RunOutcome &outcome, int i
     outcome.commandStopped(iteration, guard_.stopReason());
     return true;
   }
+  // A signal that came after this row's command was chosen waits for the next
+  // row: the last row of an interrupted run always sends zero.
+  if (!command.stop) return false;
   return mustStop(outcome, iteration);
 }
 

@@ -112,4 +112,24 @@ TEST_P(Signals, ASignalMakesTheRowsCommandZeroAndEndsTheRunWithItsStatus) {
   StopRequest::clear();
 }
 
+// The race the executable test once lost: a signal that arrives after a row's
+// command was chosen (non-zero) but before the loop asks whether to stop must
+// not end the run on that row; the next row sends zero and ends it.
+TEST_P(Signals, ASignalBetweenTheCommandAndTheStopCheckEndsTheRunOnTheNextRow) {
+  StopRequest::clear();
+  {
+    LoopSafety safety(kLimits);
+    RunOutcome outcome;
+    LogRow row;
+    SafeCommand c = safety.command(0, screw({0.05, 0, 0, 0, 0, 0.1}), row);
+    EXPECT_DOUBLE_EQ(row.v[0], 0.05);
+    std::raise(GetParam());
+    EXPECT_FALSE(safety.mustStop(c, outcome, 0)) << "the row sent a non-zero command";
+    c = safety.command(1, screw({0.05, 0, 0, 0, 0, 0.1}), row);
+    for (double v : row.v) EXPECT_EQ(v, 0.0);
+    EXPECT_TRUE(safety.mustStop(c, outcome, 1));
+  }
+  StopRequest::clear();
+}
+
 INSTANTIATE_TEST_SUITE_P(IntAndTerm, Signals, ::testing::Values(SIGINT, SIGTERM));

@@ -174,9 +174,11 @@ TEST(RunHardening, CommandsBeyondMaxVelocityAreSentSaturatedAndLoggedAsSent) {
       EXPECT_GT(scale, 1.0) << r;  // the command really was beyond the limit
       // Same direction: v = vcmd / scale' on every axis.
       const double k = log.at(r, "vcmd_z") / log.at(r, "v_z");
-      for (const char *c : {"x", "y"})
-        if (std::fabs(log.at(r, std::string("v_") + c)) > 1e-9)
+      for (const char *c : {"x", "y"}) {
+        if (std::fabs(log.at(r, std::string("v_") + c)) > 1e-9) {
           EXPECT_NEAR(log.at(r, std::string("vcmd_") + c) / log.at(r, std::string("v_") + c), k, 1e-6 * k);
+        }
+      }
     } else {
       EXPECT_DOUBLE_EQ(log.at(r, "v_z"), log.at(r, "vcmd_z"));
     }

@@ -289,7 +289,7 @@ TEST(RunInit, AutoDetectionNearPointsOrInARegionTakesThatObject) {
   const vpImagePoint on_limb = seed.lines[0][1];  // the lower end of the first limb: visible
   char near[160];
   std::snprintf(near, sizeof near, "{auto: true, near: [[%.1f, %.1f]]}", on_limb.get_u(), on_limb.get_v());
-  for (const std::string init : {std::string(near), std::string("{auto: true, roi: [200, 160, 480, 480]}")}) {
+  for (const std::string &init : {std::string(near), std::string("{auto: true, roi: [200, 160, 480, 480]}")}) {
     TempDir dir;
     const std::string task = writeFile(dir / "task.yaml", cylinderTask(init));
     const auto truth = renderSequence(task, poses, dir / "seq", {}, edit);
