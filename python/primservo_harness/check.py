@@ -143,7 +143,7 @@ def paper_cylinder(log, task):
     err, it = log.err_norm, log.iters
     out = []
     conv = first_below(err, it, 1e-3)
-    out.append(Result("‖s−s_d‖ < 1e-3 before it. 200", "< 200", str(conv) if conv is not None else "never",
+    out.append(Result("‖s−s_d‖ < 1e-3 by iteration 200", "< 200", str(conv) if conv is not None else "never",
                       conv is not None and conv < 200))
     segs = L.segments(log, task.raw)
     if not segs:
@@ -308,11 +308,25 @@ def format_table(results):
     return "\n".join(lines)
 
 
+def expected_rows(task, mode, images):
+    """Rows primservo will log, for the progress line: the images matching a numbered pattern
+    (run), else ``control.iterations`` (default 300)."""
+    if mode == "run" and images and "%" in str(images):
+        import glob
+        import re
+        n = len(glob.glob(re.sub(r"%0?\d*d", "*", str(images))))
+        if n:
+            return n
+    return int(task.control.get("iterations", 300))
+
+
 def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate", images=None,
-          ground_truth=None, existing=False, tol=None, extra=()):
+          ground_truth=None, existing=False, tol=None, extra=(), quiet=True):
     """Run (unless ``existing``) and evaluate; returns (results, run_dir). ``extra``: more
-    arguments of primservo (``--first``, ``--step``...)."""
+    arguments of primservo (``--first``, ``--step``...). Unless ``quiet``, a progress line on
+    stderr every tenth of the rows primservo logs."""
     from . import taskfile as tf
+    from .progress import watch_rows
     from .runner import find_primservo, run_primservo
 
     task = tf.load_task(task_path)
@@ -320,7 +334,8 @@ def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate",
     rc, err = 0, ""
     if not existing:
         exe = find_primservo(primservo)
-        proc = run_primservo(exe, mode, task_path, run_dir, images, extra=extra)
+        proc = watch_rows(lambda: run_primservo(exe, mode, task_path, run_dir, images, extra=extra),
+                          run_dir / "log.csv", expected_rows(task, mode, images), f"check: {mode}", quiet)
         rc, err = proc.returncode, proc.stderr
     try:
         log = L.read_run(run_dir)

@@ -1,6 +1,7 @@
 """``primservo-harness``: the command line of the harness (parsing only; logic lives in the modules).
 
-Subcommands: generate, check, reference, compare-trackers, plot, sweep, report, linkage. Known errors (bad files, bad config,
+Subcommands: generate, check, reference, compare-trackers, plot, view, sweep, report, linkage. The long
+ones (generate, check, plot, view, sweep) print progress lines on stderr; ``--quiet`` turns them off. Known errors (bad files, bad config,
 no executable) print one line and exit 2; failed checks exit 1.
 """
 from __future__ import annotations
@@ -17,14 +18,15 @@ from .taskfile import TaskError
 
 def _generate(a):
     from .generate import generate
-    res = generate(a.spec, a.out, workers=a.workers, frames=a.frames)
+    res = generate(a.spec, a.out, workers=a.workers, frames=a.frames, quiet=a.quiet)
     print(f"{res['frames']} frames -> {res['pattern']}\nground truth: {res['ground_truth']}\ntask: {res['task']}")
     return 0
 
 
 def _check(a):
     from .check import check, format_table
-    results, run_dir = check(a.task, a.expect, a.out, a.primservo, a.mode, a.images, a.ground_truth, a.existing)
+    results, run_dir = check(a.task, a.expect, a.out, a.primservo, a.mode, a.images, a.ground_truth, a.existing,
+                             quiet=a.quiet)
     print(f"run: {run_dir}")
     print(format_table(results))
     return 0 if all(r.passed for r in results) else 1
@@ -50,10 +52,16 @@ def _compare(a):
 
 
 def _plot(a):
-    from .plot import plot_run
-    paths, _, _ = plot_run(a.run_dir, a.out, a.task)
+    from .plot import plot_runs
+    paths, _, _ = plot_runs(a.run_dir, a.labels, a.out, a.task, a.style, a.format, quiet=a.quiet)
     for p in paths:
         print(p)
+    return 0
+
+
+def _view(a):
+    from .view import view
+    print(view(a.dir, a.out, a.every, quiet=a.quiet))
     return 0
 
 
@@ -98,14 +106,15 @@ def build_parser():
     sub = ap.add_subparsers(dest="cmd", required=True)
 
     g = sub.add_parser("generate", help="render a synthetic sequence with ground truth and a task file")
-    g.add_argument("spec")
-    g.add_argument("--out", required=True)
+    g.add_argument("spec", help="sequence spec (YAML: task, trajectory, render; see generate.py)")
+    g.add_argument("--out", required=True, help="folder for image.%%04d.png, ground_truth.csv, task.yaml")
     g.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
     g.add_argument("--frames", type=int, default=None, help="keep only the first N frames")
+    g.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     g.set_defaults(func=_generate)
 
     c = sub.add_parser("check", help="run primservo and check its log against expectations")
-    c.add_argument("task")
+    c.add_argument("task", help="task file (YAML) to run and check")
     c.add_argument("--expect", choices=["paper-cylinder", "paper-sphere", "tracking"], default=None,
                    help="expectation set (default: the tracking accuracy when there is ground truth)")
     c.add_argument("--out", default=None, help="run folder (default out/check/<name>)")
@@ -114,6 +123,7 @@ def build_parser():
     c.add_argument("--images", default=None, help="image pattern for --mode run")
     c.add_argument("--ground-truth", default=None, help="ground_truth.csv of a generated sequence (run mode)")
     c.add_argument("--existing", action="store_true", help="check the logs already in --out, do not run")
+    c.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     c.set_defaults(func=_check)
 
     r = sub.add_parser("reference", help="ground truth of a real sequence by an independent OpenCV fit")
@@ -130,29 +140,43 @@ def build_parser():
     m.add_argument("--bare", default=None, help="bare_me_track (default $BARE_ME_TRACK, then build/tools/bare_me_track)")
     m.set_defaults(func=_compare)
 
-    p = sub.add_parser("plot", help="the paper's panels from a run folder")
-    p.add_argument("run_dir")
-    p.add_argument("--out", default=None, help="default RUN_DIR/plots")
-    p.add_argument("--task", default=None, help="task file when summary.json has no task copy")
+    p = sub.add_parser("plot", help="the paper's panels from a run folder, or several runs overlaid")
+    p.add_argument("run_dir", nargs="+", help="run folder(s) of primservo simulate/run (log.csv, summary.json, task.yaml)")
+    p.add_argument("--labels", nargs="+", default=None, help="one legend label per run (default: the folders' names)")
+    p.add_argument("--style", choices=["dashboard", "paper"], default="dashboard",
+                   help="dashboard: every panel; paper: Fig. 2/3 layout, one column (3.5 in, 8 pt)")
+    p.add_argument("--format", choices=["png", "pdf", "both"], default="both", help="file format(s) (default both)")
+    p.add_argument("--out", default=None, help="folder for the figures (default: the first RUN_DIR/plots)")
+    p.add_argument("--task", default=None, help="task file instead of the run's task.yaml (camera, scene, segments)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_plot)
 
-    s = sub.add_parser("sweep", help="a Monte-Carlo study of a task on Dask (spec: see study_spec.py)")
-    s.add_argument("spec")
+    v = sub.add_parser("view", help="contact sheet of a run's saved frames, or the report of a study folder")
+    v.add_argument("dir", help="run folder (with frames/ from --save-frames) or study folder (results.csv)")
+    v.add_argument("--every", type=int, default=None, help="every Nth saved frame (default: at most 16 tiles)")
+    v.add_argument("--out", default=None, help="PNG to write (default DIR/plots/contact_sheet.png)")
+    v.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    v.set_defaults(func=_view)
+
+    s = sub.add_parser("sweep", help="a Monte-Carlo study of a task on Dask (spec: see study_spec.py)",
+                       description="A Monte-Carlo study of a task on Dask. The time limit of each run is the "
+                                   "spec's `timeout:`, in seconds (default 600).")
+    s.add_argument("spec", help="study spec (YAML; see study_spec.py and the README's Studies)")
     s.add_argument("--out", default=None, help="study folder (default: the spec's out, else out/study-<task>)")
     s.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: cores)")
     s.add_argument("--scheduler", default=None, help="address of a running Dask scheduler (tcp://host:8786)")
     s.add_argument("--runs", type=int, default=None, help="only the first N draws of the spec's sequence")
-    s.add_argument("--primservo", default=None)
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--primservo", default=None, help="executable (default $PRIMSERVO, then PATH)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar (runs done, ETA) on stderr")
     s.set_defaults(func=_sweep)
 
     r = sub.add_parser("report", help="the HTML report page of a study folder")
-    r.add_argument("dir")
+    r.add_argument("dir", help="study folder (results.csv, summary.json)")
     r.set_defaults(func=_report)
 
     k = sub.add_parser("linkage", help="the oracle's rank, kernel and linkage at s_d of a task")
-    k.add_argument("task")
-    k.add_argument("--json", action="store_true")
+    k.add_argument("task", help="task file (YAML) with pose.desired")
+    k.add_argument("--json", action="store_true", help="one JSON object instead of the table")
     k.set_defaults(func=_linkage)
     return ap
 

@@ -36,6 +36,7 @@ import numpy as np
 import yaml
 
 from . import taskfile as tf
+from .progress import Counter, Steps
 from .oracle import features as F
 from .oracle import scene as S
 from .oracle import se3
@@ -152,6 +153,17 @@ def init_points(prim, cMo, cam, edge=None):
     return None
 
 
+INIT_DECIMALS = 4  # init points in pixels: 1e-4 px, far below what a tracker resolves
+
+
+def rounded(values, decimals):
+    """Nested lists of numbers rounded for a file a person reads (no 6.000000000000001)."""
+    if isinstance(values, (list, tuple)):
+        return [rounded(v, decimals) for v in values]
+    x = round(float(values), decimals)
+    return 0.0 if x == 0 else x
+
+
 def _render_chunk(args):
     scene, exposures, cam, settings, frames, pattern = args
     mask_pattern = pattern.replace("image.", "mask.")
@@ -162,27 +174,34 @@ def _render_chunk(args):
     return len(frames)
 
 
-def render_sequence(scene, poses, cam, settings, out_dir, workers=None):
+CHUNK_FRAMES = 10  # frames per rendering job: small enough for a progress line every few seconds
+
+
+def render_sequence(scene, poses, cam, settings, out_dir, workers=None, progress=None):
     """Render every pose to out_dir/image.%04d.png (and its mask.%04d.png), in parallel over
-    frames; with ``settings.exposure`` each frame integrates the camera over its exposure."""
+    chunks of frames; with ``settings.exposure`` each frame integrates the camera over its
+    exposure. ``progress``: a :class:`progress.Counter` told the frames done."""
     out_dir = Path(out_dir)
     pattern = str(out_dir / "image.%04d.png")
     workers = workers or os.cpu_count() or 1
     n = len(poses)
-    chunks = [list(range(i, n, workers)) for i in range(workers)]
+    chunks = [list(range(i, min(i + CHUNK_FRAMES, n))) for i in range(0, n, CHUNK_FRAMES)]
     jobs = [(scene, [exposure_poses(poses, k, settings.exposure, settings.exposure_samples) for k in c],
              cam, settings, c, pattern) for c in chunks if c]
+    done = (lambda k: progress.add(k)) if progress is not None else (lambda k: None)
     if workers == 1 or n < 8:
         for j in jobs:
-            _render_chunk(j)
+            done(_render_chunk(j))
     else:
         with ProcessPoolExecutor(max_workers=workers) as ex:
-            list(ex.map(_render_chunk, jobs))
+            for k in ex.map(_render_chunk, jobs):
+                done(k)
     return pattern
 
 
-def generate(spec_path, out_dir, workers=None, frames=None):
-    """Run a spec; returns dict(out, frames, task, ground_truth, pattern)."""
+def generate(spec_path, out_dir, workers=None, frames=None, quiet=True):
+    """Run a spec; returns dict(out, frames, task, ground_truth, pattern). Progress lines on
+    stderr unless ``quiet``."""
     spec, raw = load_spec(spec_path)
     task = tf.task_from_dict(raw, spec_path)
     traj = copy.deepcopy(spec.get("trajectory") or {})
@@ -197,7 +216,8 @@ def generate(spec_path, out_dir, workers=None, frames=None):
     settings = RenderSettings.from_dict(raw.get("render"))
     cam = task.render_camera
     scene = task.render_scene
-    pattern = render_sequence(scene, poses, cam, settings, out, workers)
+    pattern = render_sequence(scene, poses, cam, settings, out, workers, Counter("generate: rendered", len(poses), "frames", quiet))
+    steps = Steps("generate", 2, quiet)
     if settings.exposure > 0 and settings.exposure_samples > 1:  # the truth of a blurred frame: mid-exposure
         poses = [mid_exposure_pose(poses, k, settings.exposure) for k in range(len(poses))]
 
@@ -211,20 +231,22 @@ def generate(spec_path, out_dir, workers=None, frames=None):
         for k, (cMo, s, e) in enumerate(zip(poses, gt, extra)):
             w.writerow([k] + [f"{x:.12g}" for x in np.concatenate(
                 [se3.matrix_to_pose(cMo), se3.matrix_to_pose(se3.inverse(cMo)), s, e])])
+    steps.step(f"wrote {out / 'ground_truth.csv'}")
 
     out_task = copy.deepcopy(raw)
     if isinstance(out_task.get("render"), dict):  # primservo rejects the harness's own render keys
         for key in HARNESS_ONLY_KEYS:
             out_task["render"].pop(key, None)
     out_task["name"] = f"{task.name}-generated"
-    out_task.setdefault("pose", {})["initial"] = tf.pose_to_file(poses[0])
+    out_task.setdefault("pose", {})["initial"] = rounded(tf.pose_to_file(poses[0]), 6)
     if task.desired is None:
-        out_task["pose"]["desired"] = tf.pose_to_file(poses[-1])
+        out_task["pose"]["desired"] = rounded(tf.pose_to_file(poses[-1]), 6)
     for k, (prim_raw, prim) in enumerate(zip(out_task["scene"], scene)):
         pts = init_points(prim, poses[0], cam, line_edge(k, settings.props))
         if pts is not None:
-            prim_raw["init"] = pts
+            prim_raw["init"] = rounded(pts, INIT_DECIMALS)
     out_task.setdefault("control", {})["iterations"] = len(poses)
     tf.write_task(out_task, out / "task.yaml")
+    steps.step(f"wrote {out / 'task.yaml'}")
     return {"out": out, "frames": len(poses), "task": out / "task.yaml",
             "ground_truth": out / "ground_truth.csv", "pattern": pattern}

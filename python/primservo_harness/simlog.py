@@ -1,5 +1,5 @@
 """A reference closed loop on the oracle's exact geometry, writing a primservo-format run
-folder (log.csv + summary.json). No images, no tracker: features come from the geometry
+folder (log.csv, summary.json, task.yaml). No images, no tracker: features come from the geometry
 (plus optional Gaussian ``feature_noise``), so it is the ideal the C++ loop should approach.
 Used by the tests as a fixture and as a fake `primservo simulate`.
 
@@ -63,8 +63,10 @@ def simulate(task, out_dir, feature_noise=0.0, seed=1, iterations=None, converge
     summary = {"name": task.name, "mode": "simulate", "iterations": n_it, "feature_names": names,
                "converged": conv_it is not None, "convergence_iteration": conv_it, "final_err_norm": err,
                "tracking_lost": False, "lost_at": None, "reason": "", "rank": info["rank"],
-               "linkage": info["linkage"], "timing_us": {}, "task": tf._plain(task.raw)}
+               "linkage": info["linkage"], "timing_us": {}, "task": tf._plain(task.raw),
+               "task_file": str(task.path) if task.path else None}
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    tf.write_task(task.raw, out / "task.yaml")  # as primservo copies its task file
     return out
 
 

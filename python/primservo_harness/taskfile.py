@@ -75,10 +75,20 @@ class Camera:
         return dict(px=self.px, py=self.py, u0=self.u0, v0=self.v0, width=self.width, height=self.height)
 
 
-def camera_from_dict(d, key="camera"):
+def camera_from_dict(d, key="camera", base_dir=None):
+    """Camera of a task's ``camera`` section: inline px, py, u0, v0, or a ViSP XML file
+    (``xml``, relative to ``base_dir``: the task file's folder) with ``name``, ``width``, ``height``."""
     d = dict(d or {})
     if "xml" in d:
-        raise TaskError(f"{key}.xml: camera XML files are not read by the harness; give px, py, u0, v0")
+        from .camera_xml import read_camera_xml
+        file = Path(str(d["xml"]))
+        if not file.is_absolute() and base_dir is not None:
+            file = Path(base_dir) / file
+        try:
+            d = read_camera_xml(file, str(d.get("name", "Camera")), int(d.get("width", 640)),
+                                int(d.get("height", 480)), key=f"{key}.xml")
+        except ValueError as exc:
+            raise TaskError(str(exc)) from exc
     try:
         return Camera(**{k: (int(v) if k in ("width", "height") else float(v))
                          for k, v in d.items() if k in Camera.__dataclass_fields__})
@@ -158,7 +168,9 @@ def _normalise_primitive(p, i):
     return q
 
 
-def task_from_dict(raw, path=None):
+def task_from_dict(raw, path=None, base_dir=None):
+    """Task of a parsed task file; ``base_dir`` (default: the file's folder) resolves a relative
+    camera ``xml``."""
     if not isinstance(raw, dict):
         raise TaskError(f"{path or 'task'}: not a YAML mapping")
     scene = raw.get("scene")
@@ -168,7 +180,7 @@ def task_from_dict(raw, path=None):
     return Task(
         raw=raw,
         name=str(raw.get("name", Path(path).stem if path else "task")),
-        camera=camera_from_dict(raw.get("camera")),
+        camera=camera_from_dict(raw.get("camera"), base_dir=base_dir or (Path(path).parent if path else None)),
         scene=[_normalise_primitive(p, i) for i, p in enumerate(scene)],
         desired=pose_from_file(pose["desired"], "pose.desired") if "desired" in pose else None,
         initial=pose_from_file(pose["initial"], "pose.initial") if "initial" in pose else None,
@@ -178,8 +190,10 @@ def task_from_dict(raw, path=None):
     )
 
 
-def load_task(path):
-    """Load and validate a task file; TaskError (one line) on a bad file."""
+def load_task(path, base_dir=None):
+    """Load and validate a task file; TaskError (one line) on a bad file. ``base_dir``: where a
+    relative camera ``xml`` is (default: the file's folder; a run's task.yaml copy needs the
+    original task's folder)."""
     path = Path(path)
     try:
         raw = yaml.safe_load(path.read_text())
@@ -187,7 +201,7 @@ def load_task(path):
         raise TaskError(f"{path}: no such task file") from exc
     except yaml.YAMLError as exc:
         raise TaskError(f"{path}: not valid YAML ({exc.__class__.__name__})") from exc
-    return task_from_dict(raw, path)
+    return task_from_dict(raw, path, base_dir)
 
 
 def _plain(obj):

@@ -51,7 +51,7 @@ def test_paper_cylinder_slow_convergence_fails(tmp_path):
     from primservo_harness import simlog
     simlog.simulate(task, tmp_path / "run")
     res = by_name(C.evaluate(L.read_run(tmp_path / "run"), task, "paper-cylinder"))
-    assert not res["‖s−s_d‖ < 1e-3 before it. 200"].passed
+    assert not res["‖s−s_d‖ < 1e-3 by iteration 200"].passed
 
 
 def test_segments_read_from_summary_or_velocity(tmp_path):

@@ -1,11 +1,15 @@
-"""plot: files written and non-empty, seven panels, units, phases shaded."""
+"""plot (dashboard): files written, one y axis per unit, shading explained, lines drawn as lines,
+3D path with equal axes and no 3D panel in run mode, x axis ending with the data."""
 import subprocess
 import sys
 
+import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
-from helpers import edit_summary, oracle_run
+from helpers import edit_log, edit_summary, oracle_run
+from primservo_harness import logs as L
 from primservo_harness import plot as P
+from primservo_harness.logs import CAM
 
 
 def _shaded(ax):
@@ -17,28 +21,98 @@ def test_plot_cylinder_run(tmp_path):
     paths, fig, axes = P.plot_run(run, tmp_path / "plots")
     assert [p.suffix for p in paths] == [".png", ".pdf"]
     assert all(p.stat().st_size > 10_000 for p in paths)
-    assert len(fig.axes) == 7
-    assert axes["errors"].get_ylabel() == "s − s_d  (cm, deg)"
-    assert len(axes["errors"].get_lines()) == 4 + 1          # four components + zero line
+    # one axis per unit: ρ × Z_d in cm on the left, θ in degrees on the right
+    assert axes["errors"].get_ylabel() == "ρ × Z_d, Z_d = 1.00 m (cm)"
+    assert axes["errors_right"].get_ylabel() == "θ (deg)"
+    assert [ln.get_label() for ln in axes["errors"].get_lines() if not ln.get_label().startswith("_")] == \
+        ["rho1 (cm)", "rho2 (cm)"]
+    log = L.read_run(run)
+    th1 = next(ln for ln in axes["errors_right"].get_lines() if ln.get_label() == "theta1 (deg)")
+    e = log.s[:, 1] - log.sd[:, 1]
+    e = (e + np.pi) % (2 * np.pi) - np.pi
+    np.testing.assert_allclose(th1.get_ydata(), np.degrees(e), atol=1e-9)
     assert "cm/s" in axes["translation"].get_ylabel() and "deg/s" in axes["rotation"].get_ylabel()
     assert axes["norm_log"].get_yscale() == "log"
-    assert len(_shaded(axes["translation"])) == 2            # two secondary segments
-    assert len(axes["image"].get_lines()) == 4               # 2 lines x (tracked, gt)
+    # the two shaded segments say which is which, in the translation panel's legend
+    assert [p.get_label() for p in _shaded(axes["translation"])] == [
+        "secondary: v_x +5.0 cm/s, it. 200–380", "secondary: v_x -5.0 cm/s, it. 420–630"]
+    legend = [t.get_text() for t in axes["translation"].get_legend().get_texts()]
+    assert "secondary: v_x +5.0 cm/s, it. 200–380" in legend
     assert axes["image"].get_xlabel() == "u (px)"
+    assert axes["translation"].get_xlim() == (0.0, 629.0)
 
 
-def test_plot_sphere_run_in_pixels(tmp_path):
+def test_lines_are_drawn_as_lines_at_a_few_iterations(tmp_path):
+    task, run = oracle_run("paper_cylinder", tmp_path / "run")
+    _, fig, axes = P.plot_run(run, tmp_path / "plots", fmt="png")
+    log = L.read_run(run)
+    drawn = [ln for ln in axes["image"].get_lines() if ln.get_label() == "line 1 at it. 0, 157, 314, 472, 629"]
+    assert len(drawn) == 1
+    # the first drawn segment of limb 1 lies on x cos θ1 + y sin θ1 = ρ1 at iteration 0, ends on the border
+    u, v = drawn[0].get_data()
+    x, y = (np.asarray(u) - 320) / 800, (np.asarray(v) - 240) / 800
+    rho, th = log.s[0, 0], log.s[0, 1]
+    np.testing.assert_allclose(x * np.cos(th) + y * np.sin(th), rho, atol=1e-12)
+    assert any(np.isclose(c, b) for c in (*u, *v) for b in (0, 640, 480))
+    assert sum(ln.get_label() in ("line 1 desired", "line 2 desired") for ln in axes["image"].get_lines()) == 2
+
+
+def test_trajectory_has_equal_axes_the_cylinder_and_start_end_in_the_legend(tmp_path):
+    task, run = oracle_run("paper_cylinder", tmp_path / "run")
+    _, fig, axes = P.plot_run(run, tmp_path / "plots", fmt="png")
+    ax = axes["trajectory"]
+    spans = [np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim()), np.ptp(ax.get_zlim())]
+    np.testing.assert_allclose(spans, spans[0])
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"camera path", "start (it. 0)", "end (it. 629)", "desired", "cylinder"} <= set(labels)
+    assert len(ax.collections) >= 3  # surface + start + end (+ desired)
+
+
+def test_run_mode_has_no_3d_panel(tmp_path):
+    task, run = oracle_run("paper_sphere", tmp_path / "run", iterations=40)
+
+    def drop_cam(row):
+        return {k: v for k, v in row.items() if k not in CAM}
+    edit_log(run, drop_cam)
+    edit_summary(run, mode="run")
+    _, fig, axes = P.plot_run(run, tmp_path / "plots", fmt="png")
+    assert "trajectory" not in axes
+    assert not any(a.name == "3d" for a in fig.axes)
+
+
+def test_sphere_run_in_pixels_with_centre_labelled(tmp_path):
     task, run = oracle_run("paper_sphere", tmp_path / "run")
     paths, fig, axes = P.plot_run(run)
     assert paths[0].parent == run / "plots" and paths[0].exists()
-    assert "px" in axes["errors"].get_ylabel()
+    assert axes["errors"].get_ylabel() == "image position (px)"
+    assert axes["errors_right"].get_ylabel() == "moment × p_x² (px²)"
     assert len(_shaded(axes["norm"])) == 0
-    assert len(fig.axes) == 7
+    labels = {ln.get_label() for ln in axes["image"].get_lines()}
+    assert {"sphere centre tracked", "sphere centre ground truth"} <= labels
+    assert not any("point" in lab for lab in labels)
+
+
+def test_ellipse_centre_is_not_called_a_point():
+    from primservo_harness.plot_image import feature_groups
+    assert feature_groups(["x", "y", "n20", "n11", "n02"]) == [("ellipse", "ellipse centre", 0)]
+    assert feature_groups(["0:x", "0:y", "1:rho", "1:theta"]) == [("point", "0:point", 0), ("line", "1:line", 2)]
+
+
+def test_shading_is_clipped_to_the_data(tmp_path):
+    """A run that stopped at iteration 249 of a 630-iteration task: the x axis ends at 249."""
+    task, run = oracle_run("paper_cylinder", tmp_path / "run", iterations=250)
+    _, fig, axes = P.plot_run(run, tmp_path / "plots", fmt="png")
+    for k in ("errors", "norm", "translation", "rotation"):
+        assert axes[k].get_xlim() == (0.0, 249.0)
+    (only,) = _shaded(axes["translation"])
+    right = only.get_x() + only.get_width() if isinstance(only, Rectangle) else np.max(np.asarray(only.get_xy())[:, 0])
+    assert right == 249
 
 
 def test_phases_from_velocity_when_no_task_copy(tmp_path):
     task, run = oracle_run("paper_cylinder", tmp_path / "run")
     edit_summary(run, task=None)
+    (run / "task.yaml").unlink()
     _, fig, axes = P.plot_run(run, task=str(task.path))
     assert len(_shaded(axes["norm"])) == 2
 
@@ -57,7 +131,6 @@ def test_plot_cli(tmp_path):
 def test_segments_come_from_primservo_summary_even_when_empty(tmp_path):
     """primservo's summary.json lists the secondary segments; an empty list means none,
     so a run whose velocity happens to be steady is not shaded as a secondary task."""
-    from primservo_harness import logs as L
     task, run = oracle_run("paper_cylinder", tmp_path / "run")
     edit_summary(run, secondary=[])
     assert L.segments(L.read_run(run)) == []
