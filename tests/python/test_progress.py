@@ -33,8 +33,9 @@ def test_counter_prints_each_tenth_with_an_eta():
     for _ in range(20):
         c.add()
     lines = out.getvalue().splitlines()
-    assert len(lines) == 10
-    assert lines[0].startswith("job: 2/20 frames (10 %), ETA ")
+    assert len(lines) == 11                      # the first item (an early ETA), then each tenth
+    assert lines[0].startswith("job: 1/20 frames (5 %), ETA ")
+    assert lines[1].startswith("job: 2/20 frames (10 %), ETA ")
     assert re.fullmatch(r"job: 20/20 frames \(100 %\), \d+\.\d s", lines[-1])
     quiet = io.StringIO()
     c = Pg.Counter("job", 5, quiet=True, stream=quiet)
@@ -49,7 +50,7 @@ def test_generate_progress_and_quiet(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "generate: rendered: 10/13 frames" in res.stderr and "generate: rendered: 13/13 frames (100 %)" in res.stderr
     assert f"generate [2/2] wrote {tmp_path / 'a' / 'task.yaml'}" in res.stderr
-    assert "frames ->" in res.stdout and "generate" not in res.stdout
+    assert "frames ->" in res.stdout and "rendered:" not in res.stdout
     res = _cli("generate", spec, "--out", tmp_path / "b", "--workers", "1", "--quiet")
     assert res.returncode == 0 and res.stderr == ""
 
@@ -86,9 +87,9 @@ def test_check_progress_and_quiet(tmp_path, fake_primservo):
     task.write_text(yaml.safe_dump(raw))
     res = _cli("check", task, "--primservo", fake_primservo, "--out", tmp_path / "run")
     assert "check: simulate: 40/40 rows (100 %)" in res.stderr, res.stderr
-    assert "rows" not in res.stdout
+    assert "check: simulate" not in res.stdout
     res = _cli("check", task, "--primservo", fake_primservo, "--out", tmp_path / "run", "--quiet")
-    assert "rows" not in res.stderr
+    assert "check: simulate" not in res.stderr
 
 
 def test_every_positional_argument_has_a_help_text():
