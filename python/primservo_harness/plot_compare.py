@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 from . import logs as L
 from . import plot_units as U
 from .plot_paper import paper_axes, paper_fonts
-from .plot_time import legend_with_twin, plot_error_norm, plot_feature_errors, plot_velocity, shade_phases
+from .plot_time import align_zero, legend_with_twin, plot_error_norm, plot_feature_errors, plot_velocity, shade_phases
 
 LINESTYLES = ("-", "--", ":", "-.")
 
@@ -52,6 +52,7 @@ def make_compare_figure(runs, labels, style="dashboard"):
             shade_phases(ax, L.segments(runs[0].log, runs[0].raw), last)
         if twin is not None:
             axes["errors_right"] = twin
+        align_zero(axes["errors"], twin)
         legend_with_twin(axes["errors"], twin, fontsize=6 if style != "paper" else None, ncol=2)
         for key in ("translation", "rotation", "norm_log"):
             if key in axes:

@@ -10,7 +10,7 @@ from . import logs as L
 from . import plot_units as U
 from .plot_image import plot_image_paths
 from .plot_path3d import plot_trajectory_3d
-from .plot_time import legend_with_twin, plot_error_norm, plot_feature_errors, plot_velocity, shade_phases
+from .plot_time import align_zero, legend_with_twin, plot_error_norm, plot_feature_errors, plot_velocity, shade_phases
 
 
 def make_dashboard(run):
@@ -43,6 +43,7 @@ def make_dashboard(run):
     last = int(log.iters[-1]) if len(log) else None
     for k in ("errors", "norm", "norm_log", "translation", "rotation"):
         shade_phases(axes[k], segs, last)
+    align_zero(axes["errors"], twin)
     legend_with_twin(axes["errors"], twin, fontsize=6)
     axes["translation"].legend(fontsize=7)  # the shading's meaning with the velocities
     axes["rotation"].legend(fontsize=7)

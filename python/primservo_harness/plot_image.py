@@ -1,5 +1,5 @@
 """The image plane of a run in the run's camera (pixels, the image's own size): each line drawn
-as the line itself at a few iterations (x cos θ + y sin θ = ρ, clipped to the image), the
+as the line itself at a few iterations (over the transient, and the last) (x cos θ + y sin θ = ρ, clipped to the image), the
 desired line dashed; centres (sphere, ellipse) and points as their paths, tracked and ground truth,
 with the contour (sphere: the circle of radius √μ; ellipse: from n20, n11, n02) at the same
 iterations. Draws on ``ax`` and returns what it drew.
@@ -51,11 +51,16 @@ def feature_groups(names):
     return out
 
 
-def snapshot_rows(n_rows, count=5):
-    """Row indices of ``count`` iterations spread over the run, first and last included."""
-    if n_rows <= 0:
+def snapshot_rows(err_norm, count=5, settled=0.02):
+    """Row indices of ``count`` iterations: spread over the transient (up to the first row where
+    ‖s − s_d‖ < ``settled`` × its first value, else the whole run), and the last row."""
+    n = len(err_norm)
+    if n == 0:
         return []
-    return sorted({int(round(k)) for k in np.linspace(0, n_rows - 1, min(count, n_rows))})
+    below = np.nonzero(np.asarray(err_norm) < settled * float(err_norm[0]))[0]
+    end = int(below[0]) if len(below) else n - 1
+    rows = {int(round(k)) for k in np.linspace(0, end, max(min(count - 1, end + 1), 1))}
+    return sorted(rows | {n - 1})
 
 
 def contour(kind, row, i, cam, samples=60):
@@ -76,7 +81,7 @@ def contour(kind, row, i, cam, samples=60):
 def plot_image_paths(ax, log, cam, snapshots=5):
     names = log.feature_names()
     s, sd, gt = log.s, log.sd, log.gt
-    rows = snapshot_rows(len(s), snapshots)
+    rows = snapshot_rows(log.err_norm, snapshots)
     shades = np.linspace(0.35, 1.0, len(rows)) if rows else []
     drawn = []
     for g, (kind, label, i) in enumerate(feature_groups(names)):

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 
 from . import logs as L
 from . import plot_units as U
-from .plot_time import legend_with_twin, plot_feature_errors, plot_velocity, shade_phases
+from .plot_time import align_zero, legend_with_twin, plot_feature_errors, plot_velocity, shade_phases
 
 WIDTH_IN = 3.5
 PANEL_HEIGHT_IN = 2.1
@@ -47,8 +47,9 @@ def make_paper_figure(run):
             shade_phases(axes[k], segs, last)
             if k != "rotation":
                 axes[k].set_xlabel("")
-        legend_with_twin(axes["errors"], twin, loc="upper right", ncol=2)
-        axes["translation"].legend(loc="upper right", ncol=2)
-        axes["rotation"].legend(loc="upper right", ncol=3)
+        align_zero(axes["errors"], twin)
+        legend_with_twin(axes["errors"], twin, loc="best", ncol=2)
+        axes["translation"].legend(loc="best", ncol=2)
+        axes["rotation"].legend(loc="best", ncol=3)
         fig.tight_layout(pad=0.3)
     return fig, axes

@@ -114,3 +114,26 @@ def legend_with_twin(ax, twin, **kw):
         h2, l2 = twin.get_legend_handles_labels()
         handles, labels = handles + h2, labels + l2
     return ax.legend(handles, labels, **kw)
+
+
+def align_zero(ax, twin, max_stretch=2.0):
+    """Put y = 0 at the same height on an axis and its twin (after everything is drawn): the
+    axis with less room below zero gets its lower limit extended — unless that would stretch its
+    range more than ``max_stretch`` times (its curves would flatten); then the twin gets a dotted
+    zero line of its own. Returns whether the zeros were aligned."""
+    if twin is None:
+        return False
+    lims = [list(a.get_ylim()) for a in (ax, twin)]
+    frac = [min(max(-lo / (hi - lo), 0.0), 1.0) for lo, hi in lims]
+    f = max(frac)
+    moves = []
+    if 0.0 < f < 1.0:
+        for a, (lo, hi), g in zip((ax, twin), lims, frac):
+            if g < f and hi > 0:
+                moves.append((a, -f / (1 - f) * hi, hi, lo))
+    if any((hi - new_lo) > max_stretch * (hi - lo) for _, new_lo, hi, lo in moves) or not 0.0 < f < 1.0:
+        twin.axhline(0, color="k", lw=0.5, ls=":")
+        return False
+    for a, new_lo, hi, _ in moves:
+        a.set_ylim(new_lo, hi)
+    return True

@@ -46,7 +46,12 @@ def test_lines_are_drawn_as_lines_at_a_few_iterations(tmp_path):
     task, run = oracle_run("paper_cylinder", tmp_path / "run")
     _, fig, axes = P.plot_run(run, tmp_path / "plots", fmt="png")
     log = L.read_run(run)
-    drawn = [ln for ln in axes["image"].get_lines() if ln.get_label() == "line 1 at it. 0, 157, 314, 472, 629"]
+    from primservo_harness.plot_image import snapshot_rows
+    rows = snapshot_rows(log.err_norm)
+    settled = int(np.nonzero(log.err_norm < 0.02 * log.err_norm[0])[0][0])
+    assert rows[0] == 0 and rows[-1] == 629 and rows[-2] == settled and len(rows) == 5
+    label = "line 1 at it. " + ", ".join(str(r) for r in rows)
+    drawn = [ln for ln in axes["image"].get_lines() if ln.get_label() == label]
     assert len(drawn) == 1
     # the first drawn segment of limb 1 lies on x cos θ1 + y sin θ1 = ρ1 at iteration 0, ends on the border
     u, v = drawn[0].get_data()
@@ -136,3 +141,21 @@ def test_segments_come_from_primservo_summary_even_when_empty(tmp_path):
     assert L.segments(L.read_run(run)) == []
     edit_summary(run, secondary=[{"axis": "vx", "velocity": 0.05, "from": 200, "to": 380}])
     assert L.segments(L.read_run(run)) == [("vx", 0.05, 200, 380)]
+
+
+def test_twin_axes_share_their_zero_unless_it_flattens_a_curve():
+    import matplotlib.pyplot as plt
+    from primservo_harness.plot_time import align_zero
+    fig, ax = plt.subplots()
+    twin = ax.twinx()
+    ax.set_ylim(-1, 9)          # zero at 10 % of the height
+    twin.set_ylim(-3, 7)        # zero at 30 %
+    assert align_zero(ax, twin)
+    lo, hi = ax.get_ylim()
+    assert abs(-lo / (hi - lo) - 0.3) < 1e-12
+    assert twin.get_ylim() == (-3, 7)
+    ax.set_ylim(0, 10)          # would need the range × 10: left alone, the twin gets its own zero line
+    twin.set_ylim(-9, 1)
+    assert not align_zero(ax, twin) and ax.get_ylim() == (0, 10)
+    assert any(ln.get_ydata()[0] == 0 and ln.get_linestyle() == ":" for ln in twin.get_lines())
+    plt.close(fig)
