@@ -69,7 +69,8 @@ def contact_sheet(run_dir, out=None, every=None, columns=4, quiet=True):
     rows = math.ceil(len(chosen) / cols)
     first = cv2.imread(str(chosen[0][1]))
     aspect = first.shape[0] / first.shape[1] if first is not None else 0.75
-    fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 3.0 * aspect * rows + 0.45 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, (3.0 * aspect + 0.5) * rows + 0.3), squeeze=False,
+                             layout="constrained")
     progress = Counter("view", len(chosen), "frames", quiet)
     captions = []
     for ax, (frame, path) in zip(axes.flat, chosen):
@@ -85,7 +86,6 @@ def contact_sheet(run_dir, out=None, every=None, columns=4, quiet=True):
         ax.axis("off")
     name = log.summary.get("name") or Path(run_dir).name
     fig.suptitle(f"{name}: every {pick_every(len(frames), every)} of {len(frames)} saved frames", fontsize=9)
-    fig.tight_layout()
     path = Path(out) if out else Path(run_dir) / "plots" / "contact_sheet.png"
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=80)
