@@ -99,7 +99,8 @@ def test_harness_only_render_keys_stay_out_of_the_written_task(tmp_path):
     init = np.array(raw["scene"][0]["init"])
     rho, th = S.scene_features(tf.load_task(res["task"]).scene, se3.pose_to_matrix([0, 0, 1, 0, 0, 0]))
     x, y = CAM.to_normalised(init[:, 0], init[:, 1])
-    np.testing.assert_allclose(x * np.cos(th) + y * np.sin(th), rho, atol=1e-9)
+    # init points are written to 1e-4 px (generate.INIT_DECIMALS): within 1e-7 of the line, normalised
+    np.testing.assert_allclose(x * np.cos(th) + y * np.sin(th), rho, atol=1e-7)
 
 
 def test_bad_board_is_a_task_error():
