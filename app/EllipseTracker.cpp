@@ -1,15 +1,17 @@
 // An ellipse (a sphere's image, or an ellipse known only in the image) with
 // ViSP's vpMeEllipse. Each frame the ellipse is moved to its prediction first
-// when that is away from it; an ellipse partly out of the image is tracked as
-// the arc that is in view (vpMeEllipse's arc mode), so that the sites it
-// expects are those of the visible arc. The sites are refined to sub-pixel and
-// the ellipse fitted again; the fit is judged on the sites found for the arc
-// in view and on its residual.
+// when that is away from it. The sites are refined to sub-pixel and the
+// ellipse fitted again; the fit is judged on the sites found for the part in
+// view and on its residual. Partly out of the image, the ellipse is fitted to
+// edges searched every degree of the part in view (its centre and axes rest on
+// that part alone), and an arc too short for vpMeEllipse (under 120° of its
+// parameter) is searched site by site (EllipseArcSearch) instead.
 
 #include <cmath>
 
 #include <visp3/me/vpMeEllipse.h>
 
+#include "EllipseArcSearch.h"
 #include "ImageGeometry.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
@@ -20,7 +22,14 @@ namespace {
 constexpr double kRestartCentrePx = 1.0;       // restart ViSP's tracker beyond this gap to the refined centre
 constexpr double kRestartSizeFraction = 0.02;  // or this relative gap in n20 + n02
 constexpr double kResampleFraction = 0.8;      // full ellipse: resample when fewer sites than this fraction are left
-constexpr double kMinVisibleFraction = 0.34;   // of the contour in view (vpMeEllipse needs a third of its sites, over 120°)
+constexpr double kMinVisibleFraction = 0.34;   // of the contour in view for vpMeEllipse (a third of its sites, over 120°)
+constexpr double kMinArcFraction = 0.12;       // below this (of the parameter) the arc in view is too short to fit
+constexpr int kMinArcSamples = 40;             // samples on a short arc, at least
+constexpr int kDenseSamples = 360;             // partly in view: edges searched every degree of the contour
+constexpr int kDenseSearchPx = 5;              // that near the ellipse
+constexpr int kDensePasses = 8;                // searches around the latest fit, at most
+constexpr double kDenseSettledPx = 0.05;       // until the centre moves less than this
+constexpr double kDenseMargin = 2;             // px: an edge nearer the border may be the border's
 constexpr int kArcSamples = 360;
 constexpr double kSeedGapPx = 10.0;           // an initialised ellipse this far from its seed's centre took something else
 
@@ -56,36 +65,22 @@ PixelEllipse toPixels(const vpCameraParameters &cam, const ImageEllipse &e) {
   return p;
 }
 
-/// The longest run of the contour inside the image (less the margin), as
-/// the angles [t1, t2] (t2 > t1) of its ends, and the fraction in view.
+/// How much of the contour is in the image (less the margin): the fraction of
+/// its parameter, over every run in view (a large ellipse cut by a border
+/// shows two arcs, one on each side of the cut).
 struct VisibleArc {
-  double t1 = 0, t2 = 2 * M_PI, fraction = 1;
+  double fraction = 1;
   bool whole() const { return fraction >= 1; }
 };
 
 VisibleArc visibleArc(const PixelEllipse &e, unsigned width, unsigned height) {
-  std::vector<bool> inside(kArcSamples);
   int count = 0;
   for (int i = 0; i < kArcSamples; ++i) {
     const vpImagePoint p = e.at(2 * M_PI * i / kArcSamples);
-    inside[i] = p.get_u() >= kBorderMargin && p.get_v() >= kBorderMargin && p.get_u() <= width - 1 - kBorderMargin &&
-                p.get_v() <= height - 1 - kBorderMargin;
-    count += inside[i];
+    count += p.get_u() >= kBorderMargin && p.get_v() >= kBorderMargin && p.get_u() <= width - 1 - kBorderMargin &&
+             p.get_v() <= height - 1 - kBorderMargin;
   }
-  VisibleArc arc;
-  if (count == kArcSamples) return arc;
-  // Longest circular run of inside samples.
-  int best_start = 0, best_length = 0;
-  for (int start = 0; start < kArcSamples; ++start) {
-    if (!inside[start] || inside[(start + kArcSamples - 1) % kArcSamples]) continue;
-    int length = 0;
-    while (length < kArcSamples && inside[(start + length) % kArcSamples]) ++length;
-    if (length > best_length) best_length = length, best_start = start;
-  }
-  arc.fraction = static_cast<double>(best_length) / kArcSamples;
-  arc.t1 = 2 * M_PI * best_start / kArcSamples;
-  arc.t2 = arc.t1 + 2 * M_PI * std::max(0, best_length - 1) / kArcSamples;
-  return arc;
+  return {static_cast<double>(count) / kArcSamples};
 }
 
 /// Distance in pixels from p to the ellipse of moments Σ centred at c, to first order.
@@ -96,6 +91,24 @@ double pixelDistance(const PixelEllipse &e, const vpImagePoint &p) {
   const double q = (e.n02 * du * du - 2 * e.n11 * du * dv + e.n20 * dv * dv) / det;  // (p − c)ᵀ Σ⁻¹ (p − c), 4 on it
   if (!(q > 0)) return INFINITY;
   return std::hypot(du, dv) * std::fabs(1 - 2 / std::sqrt(q));
+}
+
+/// `count` points evenly spread in the parameter of the ellipse, with the unit
+/// normals of the conic (p − c)ᵀ Σ⁻¹ (p − c) = 4 there: Σ⁻¹ (p − c).
+std::vector<ArcSample> contourSamples(const PixelEllipse &e, int count) {
+  const double det = e.n20 * e.n02 - e.n11 * e.n11;
+  std::vector<ArcSample> samples;
+  for (int k = 0; k < count; ++k) {
+    ArcSample s;
+    s.point = e.at(2 * M_PI * k / count);
+    const double du = s.point.get_u() - e.u, dv = s.point.get_v() - e.v;
+    const double nu = (e.n02 * du - e.n11 * dv) / det, nv = (-e.n11 * du + e.n20 * dv) / det;
+    const double norm = std::hypot(nu, nv);
+    if (!(norm > 0)) continue;
+    s.nu = nu / norm, s.nv = nv / norm;
+    samples.push_back(s);
+  }
+  return samples;
 }
 
 class EllipseTracker : public PrimitiveTracker {
@@ -139,9 +152,14 @@ class EllipseTracker : public PrimitiveTracker {
     const ImageEllipse before = *measurement_.ellipse;
     const ImageEllipse predicted = guide.predicted && guide.predicted->ellipse ? *guide.predicted->ellipse : before;
     arc_ = visibleArc(toPixels(cam_, predicted), I.getWidth(), I.getHeight());
-    if (arc_.fraction < kMinVisibleFraction)
+    if (arc_.fraction < kMinArcFraction)
       throw TrackingLost("ellipse: only " + std::to_string(static_cast<int>(100 * arc_.fraction)) +
                          " % of its contour in view");
+    if (arc_.fraction < kMinVisibleFraction) {
+      trackShortArc(I, predicted, guide);
+      return;
+    }
+    short_arc_ = false;
     const bool moved = cam_.get_px() * std::hypot(predicted.xc - before.xc, predicted.yc - before.yc) > kReplacePx ||
                        std::fabs((predicted.n20 + predicted.n02) / (before.n20 + before.n02) - 1) > kRestartSizeFraction;
     // Partly in view, the part in view changes with the image border: sample the contour again.
@@ -152,7 +170,13 @@ class EllipseTracker : public PrimitiveTracker {
       else ellipse_->track(I);
     } catch (const std::exception &) {
       RangeFor range(me_, guide.retry_range);
-      startAt(I, predicted, "lost", guide.retry_range);
+      try {
+        startAt(I, predicted, "lost", guide.retry_range);
+      } catch (const TrackingLost &) {
+        if (arc_.whole()) throw;
+        trackShortArc(I, predicted, guide);  // vpMeEllipse refused the part in view: site by site
+        return;
+      }
     }
     const bool strays = measure(I);
     // Restart ViSP's tracker from the refined ellipse when it strays from it
@@ -167,13 +191,21 @@ class EllipseTracker : public PrimitiveTracker {
       if (one_arc) measure(I);
       else measurement_ = refined;
     }
-    judge();
+    judge(ellipse_->numberOfSignal(), arc_.fraction * 360.0 / settings_.ellipse_sample_step);
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
   unsigned restarts() const override { return restarts_; }
 
   void draw(vpImage<vpRGBa> &I, const vpColor &color) const override {
+    if (short_arc_) {
+      const PixelEllipse p = toPixels(cam_, *measurement_.ellipse);
+      vpImagePoint c;
+      c.set_uv(p.u, p.v);
+      drawEllipse(I, c, p.n20, p.n11, p.n02, color, 2);
+      drawSites(I, arc_sites_);
+      return;
+    }
     const vpColVector n = ellipse_->get_nij();
     drawEllipse(I, ellipse_->getCenter(), n[0], n[1], n[2], color, 2);
     drawSites(I, ellipse_->getMeList());
@@ -212,9 +244,69 @@ class EllipseTracker : public PrimitiveTracker {
     whole_ = arc.whole();
   }
 
-  void judge() const {
-    const double expected = arc_.fraction * 360.0 / settings_.ellipse_sample_step;
-    const unsigned sites = ellipse_->numberOfSignal();
+  /// Partly in view, the centre and the axes rest on the part in view alone:
+  /// they are fitted to the edges every degree of the contour there (down to 3
+  /// px from the border), not only to the moving-edge sites, and searched
+  /// again around each new fit (where `start` is more than the search away
+  /// from the edge, at the ends of a cut arc, the first search finds nothing).
+  /// Returns `edges` when the search finds fewer.
+  std::vector<vpImagePoint> edgesOfCutEllipse(const vpImage<unsigned char> &I, const ImageEllipse &start,
+                                              std::vector<vpImagePoint> edges) const {
+    ImageEllipse around = start;
+    for (int pass = 0; pass < kDensePasses; ++pass) {
+      std::vector<vpImagePoint> dense =
+          edgesAlongNormals(I, contourSamples(toPixels(cam_, around), kDenseSamples), kDenseSearchPx, kDenseMargin);
+      if (dense.size() <= edges.size() / 2) break;
+      edges = std::move(dense);
+      const auto refit = fitEllipse(edges, cam_);
+      if (!refit) break;
+      const double moved = cam_.get_px() * std::hypot(refit->xc - around.xc, refit->yc - around.yc);
+      around = *refit;
+      if (moved < kDenseSettledPx) break;
+    }
+    return edges;
+  }
+
+  /// The arc in view searched site by site, the ellipse fitted to the edges
+  /// found; ViSP's tracker is started again once enough of the contour is back
+  /// in view.
+  void trackShortArc(const vpImage<unsigned char> &I, const ImageEllipse &predicted, const TrackGuide &guide) {
+    const PixelEllipse p = toPixels(cam_, predicted);
+    if (!(p.n20 * p.n02 - p.n11 * p.n11 > 0)) throw TrackingLost("ellipse: degenerate prediction");
+    // Samples over the whole contour; the search skips those out of view.
+    const std::vector<ArcSample> samples = contourSamples(
+        p, std::max(static_cast<int>(std::ceil(360.0 / settings_.ellipse_sample_step)),
+                    static_cast<int>(std::ceil(kMinArcSamples / arc_.fraction))));
+    ArcEdges found;
+    {
+      RangeFor range(me_, guide.range);
+      found = searchArc(I, me_, samples, kBorderMargin);
+    }
+    if (found.edges.size() < kMinSites) {
+      RangeFor range(me_, guide.retry_range);
+      found = searchArc(I, me_, samples, kBorderMargin);
+    }
+    auto fitted = found.edges.size() >= kMinSites ? fitEllipse(found.edges, cam_) : std::nullopt;
+    if (fitted) {
+      found.edges = edgesOfCutEllipse(I, *fitted, std::move(found.edges));
+      fitted = fitEllipse(found.edges, cam_);
+    }
+    if (!fitted)
+      throw TrackingLost("ellipse: no ellipse fits the " + std::to_string(found.edges.size()) + " edges of the " +
+                         std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view");
+    const PixelEllipse result = toPixels(cam_, *fitted);
+    std::vector<double> distances;
+    for (const auto &e : found.edges) distances.push_back(pixelDistance(result, e));
+    residual_ = median(distances);
+    measurement_ = {{}, *fitted};
+    arc_sites_ = std::move(found.sites);
+    short_arc_ = true;
+    whole_ = false;  // the next frame with enough contour in view starts ViSP's tracker again
+    judge(static_cast<unsigned>(arc_sites_.size()), arc_.fraction * samples.size());
+  }
+
+  /// Enough sites for the part in view (`expected` of them), and a good fit.
+  void judge(unsigned sites, double expected) const {
     if (sites < std::max<double>(kMinSites, settings_.min_site_fraction * expected))
       throw TrackingLost("ellipse: only " + std::to_string(sites) + " moving-edge sites on the " +
                          std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view (expected about " +
@@ -245,6 +337,7 @@ class EllipseTracker : public PrimitiveTracker {
       if (norm <= 0) continue;
       if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
     }
+    if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
     const auto fitted = fitEllipse(edges, cam_);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
     std::vector<double> distances;
@@ -264,6 +357,8 @@ class EllipseTracker : public PrimitiveTracker {
   std::unique_ptr<vpMeEllipse> ellipse_;
   VisibleArc arc_;
   bool whole_ = true;  ///< the moving edges sample the whole contour (else an arc)
+  bool short_arc_ = false;       ///< this frame's arc was searched site by site (no vpMeEllipse)
+  std::list<vpMeSite> arc_sites_;  ///< the sites of that search
   double residual_ = 0;
   unsigned restarts_ = 0;
 };

@@ -11,7 +11,11 @@
 namespace primservo {
 namespace {
 
-double bilinear(const vpImage<unsigned char> &I, double u, double v) {
+double bilinear(const vpImage<unsigned char> &I, double u, double v, BeyondBorder beyond) {
+  if (beyond == BeyondBorder::replicate) {
+    u = std::clamp(u, 0.0, I.getWidth() - 1.001);
+    v = std::clamp(v, 0.0, I.getHeight() - 1.001);
+  }
   const int j = static_cast<int>(std::floor(u)), i = static_cast<int>(std::floor(v));
   if (i < 0 || j < 0 || i + 1 >= static_cast<int>(I.getHeight()) || j + 1 >= static_cast<int>(I.getWidth()))
     return NAN;
@@ -30,14 +34,14 @@ double median(std::vector<double> values) {
 }  // namespace
 
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
-                                            double nv, int reach) {
+                                            double nv, int reach, BeyondBorder beyond) {
   // Intensity samples at t = −M … M along the normal (M leaves room for the
   // level fits on both sides of a peak found within ±reach).
   const int M = reach + kLevelFar + 1, n = 2 * M + 1;
   double samples[64];
   if (n > 64) return std::nullopt;
   for (int k = 0; k < n; ++k) {
-    samples[k] = bilinear(I, site.get_u() + (k - M) * nu, site.get_v() + (k - M) * nv);
+    samples[k] = bilinear(I, site.get_u() + (k - M) * nu, site.get_v() + (k - M) * nv, beyond);
     if (std::isnan(samples[k])) return std::nullopt;
   }
   // The strongest central difference within ±reach: the edge's pixel.
@@ -144,7 +148,11 @@ std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &poi
   for (const auto &p : points) uv.emplace_back(static_cast<float>(p.get_u() - mu), static_cast<float>(p.get_v() - mv));
   cv::RotatedRect fit;
   try {
-    fit = cv::fitEllipseDirect(uv);
+    // Not fitEllipseDirect: in Debian's OpenCV 4.6 it departs from the other
+    // fits on a short arc (0.6 px of centre on ellipse-1's frame 39, where
+    // fitEllipse and fitEllipseAMS agree with each other and with OpenCV 5.1's
+    // three fits to 0.03 px).
+    fit = cv::fitEllipse(uv);
   } catch (const cv::Exception &) {
     return std::nullopt;
   }

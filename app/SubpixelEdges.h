@@ -4,7 +4,7 @@
 // up to half a pixel when the edge is nearly aligned with the pixel grid. Each
 // site is moved to the peak of the intensity gradient along its normal
 // (parabola through the three samples around the peak), then the primitive is
-// fitted again: total least squares for a line, a direct ellipse fit for an
+// fitted again: total least squares for a line, OpenCV's ellipse fit for an
 // ellipse.
 
 #include <optional>
@@ -18,10 +18,16 @@
 
 namespace primservo {
 
+/// How the refinement reads the profile where it leaves the image.
+enum class BeyondBorder {
+  refuse,     ///< no edge point (the profile must be wholly inside)
+  replicate,  ///< the border pixels continue outside: an edge a few pixels from the border is still found
+};
+
 /// The edge point nearest `site` along the unit normal (nu, nv), in pixels;
 /// nothing when no clear gradient peak lies within `reach` pixels.
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
-                                            double nv, int reach = 3);
+                                            double nv, int reach = 3, BeyondBorder beyond = BeyondBorder::refuse);
 
 /// Line x cos θ + y sin θ = ρ (normalised) through edge points given in
 /// pixels, by total least squares with one pass of outlier rejection. The

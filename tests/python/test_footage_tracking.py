@@ -81,13 +81,8 @@ def assert_median_accuracy(run_dir, ground_truth):
             assert np.median(np.abs(err)) * px < 1.0, name
 
 
-REAL_ELLIPSE_GAP = pytest.mark.xfail(
-    strict=True, reason="frames 43-49 of ellipse-1 show under a third of the contour, less than vpMeEllipse 3.5.0 "
-                        "fits (120 degrees of sites); an arc tracker of our own is still to be written (issue 8)")
-
-
 @pytest.mark.issue8_tracker
-@pytest.mark.parametrize("kind", [pytest.param(k, marks=REAL_ELLIPSE_GAP) if k == "ellipse" else k for k in sorted(REAL)])
+@pytest.mark.parametrize("kind", sorted(REAL))
 def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_path, kind):
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
