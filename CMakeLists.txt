@@ -10,7 +10,7 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The loop needs core, vs, visual_features and me; io only the image-file
-# plugin (app/plugins) and the tests.
+# plugin (app/io/plugins) and the tests.
 find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features visp_me visp_io)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -17,5 +17,5 @@ file(GLOB PRIMSERVO_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 pybind11_add_module(_core ${PRIMSERVO_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE primservo_app)
 install(TARGETS _core LIBRARY DESTINATION primservo)
-# The image-file plugin (app/ImageFiles.h) beside the module, where run() looks for it.
+# The image-file plugin (app/io/ImageFiles.h) beside the module, where run() looks for it.
 install(TARGETS primservo_image_files LIBRARY DESTINATION primservo)
