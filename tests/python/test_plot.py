@@ -159,3 +159,19 @@ def test_twin_axes_share_their_zero_unless_it_flattens_a_curve():
     assert not align_zero(ax, twin) and ax.get_ylim() == (0, 10)
     assert any(ln.get_ydata()[0] == 0 and ln.get_linestyle() == ":" for ln in twin.get_lines())
     plt.close(fig)
+
+
+def test_more_than_two_units_are_plotted_normalised_and_say_so():
+    import matplotlib.pyplot as plt
+    from primservo_harness.plot_time import plot_feature_errors
+    names = ["0:xc", "0:yc", "0:mu", "1:rho1", "1:theta1", "1:rho2", "1:theta2"]
+    n = len(names)
+    s = np.tile(np.linspace(0.1, 0.7, n), (3, 1))
+    cols = {"iter": np.arange(3.0), **{f"s_{i}": s[:, i] for i in range(n)}, **{f"sd_{i}": np.zeros(3) for i in range(n)}}
+    log = L.Log(cols, {"feature_names": names})
+    fig, ax = plt.subplots()
+    lines, twin = plot_feature_errors(ax, log, px=600, depth=2.0)
+    assert twin is None and ax.get_ylabel().startswith("s − s_d, normalised")
+    xc = next(ln for ln in lines if ln.get_label() == "0:xc")
+    np.testing.assert_allclose(xc.get_ydata(), s[:, 0])   # unscaled
+    plt.close(fig)
