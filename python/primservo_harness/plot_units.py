@@ -72,7 +72,7 @@ def feature_errors(s, sd, names):
     return e
 
 
-def desired_depth(task_raw, summary=None):
+def desired_depth(task_raw):
     """Z_d: ``desired_depth`` of the task, else the distance of the desired pose, else 1 m."""
     raw = task_raw or {}
     if raw.get("desired_depth") is not None:
