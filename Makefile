@@ -13,7 +13,10 @@ all: build
 setup:
 	@JOBS=$(JOBS) bash scripts/setup.sh
 
+# A build folder configured for another path (a copied or moved checkout) is
+# removed first: CMake would stop on its cache.
 configure: setup
+	@bash scripts/fresh_build_dir.sh . $(BUILD)
 	@mkdir -p $(BUILD)
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/cmake.log 2>&1 || (cat $(BUILD)/cmake.log; exit 1)
 

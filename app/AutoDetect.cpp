@@ -442,7 +442,7 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
       seed.has_ellipse = true;
       seed.ellipse_center.set_uv(e.u, e.v);
       ellipseMoments(e, seed.n20, seed.n11, seed.n02);
-      record["ellipse"] = {{"center", {e.u, e.v}}, {"semi_axes", {e.a, e.b}}, {"angle_deg", e.angle * 180 / M_PI},
+      record["ellipse"] = {{"center", {e.u, e.v}}, {"semi_axes", {e.a, e.b}}, {"angle_deg", e.angle * 180 / M_PI}, {"angle_rad", e.angle},
                            {"residual_px", e.residual}, {"contour_points", e.points}};
       description = "ellipse centre " + format("(%.1f, %.1f), semi-axes %.1f x %.1f px", e.u, e.v, e.a, e.b);
       return seed;

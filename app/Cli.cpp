@@ -140,7 +140,7 @@ int runCli(int argc, char **argv) {
   auto *run_cmd = app.add_subcommand(
       "run", "Open loop on a recorded sequence: track and log the velocity a robot would be sent");
   run_cmd->add_option("task", run.task_path, "task file (YAML)")->required();
-  run_cmd->add_option("--images", run.images, "image sequence pattern (image.%04d.png) or video file")->required();
+  run_cmd->add_option("--images", run.images, "image sequence pattern (image.%04d.png), a single image, or a video file")->required();
   run_cmd->add_option("--out", run.out_dir, "output folder for log.csv and summary.json")->required();
   run_cmd->add_option("--first", run.first, "first frame index of the sequence");
   run_cmd->add_option("--last", run.last, "last frame index of the sequence");

@@ -1,3 +1,4 @@
+#include <cmath>
 #include "CommandSafety.h"
 
 #include <algorithm>
@@ -38,12 +39,13 @@ SafeCommand limitCommand(const vpColVector &T_c, const VelocityLimits &limits) {
 SafeCommand CommandGuard::check(int iteration, const vpColVector &T_c) {
   SafeCommand command = limitCommand(T_c, limits_);
   if (!command.finite) {
-    char text[200];
+    char text[240];
+    constexpr double deg = 180.0 / M_PI;  // what a person reads is in degrees
     std::snprintf(text, sizeof text,
-                  "the control law gave a non-finite velocity T_c = [%g, %g, %g, %g, %g, %g] at iteration %d: "
+                  "the control law gave a non-finite velocity T_c = [%g, %g, %g m/s, %g, %g, %g deg/s] at iteration %d: "
                   "zero velocity sent, loop stopped",
-                  command.commanded[0], command.commanded[1], command.commanded[2], command.commanded[3],
-                  command.commanded[4], command.commanded[5], iteration);
+                  command.commanded[0], command.commanded[1], command.commanded[2], command.commanded[3] * deg,
+                  command.commanded[4] * deg, command.commanded[5] * deg, iteration);
     stop_reason_ = text;
     return command;
   }

@@ -19,7 +19,8 @@ bool startsWith(const std::string &s, const char *prefix) { return s.rfind(prefi
 nlohmann::json optionalInt(const std::optional<int> &x) { return x ? nlohmann::json(*x) : nlohmann::json(); }
 
 nlohmann::json poseJson(const PoseError &e) {
-  return {{"translation_mm", e.translation_mm}, {"rotation_deg", e.rotation_deg}};
+  return {{"translation_mm", e.translation_mm}, {"rotation_deg", e.rotation_deg},  // for people; SI beside them
+          {"translation_m", e.translation_mm / 1000.0}, {"rotation_rad", e.rotation_deg * M_PI / 180.0}};
 }
 
 /// Largest |e_i| / (factor × threshold_i) over the features of one iteration.

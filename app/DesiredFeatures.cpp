@@ -22,7 +22,7 @@ void checkDesiredRanges(const Task &task, const std::vector<std::string> &names,
       throw ConfigError(task.source, "desired_features",
                         names[i] + " = " + std::to_string(x) + " must be " + range);
     };
-    if (name.rfind("theta", 0) == 0) {
+    if (isAngleFeature(name)) {
       if (!(std::fabs(x) <= 360)) fail("in [-360, 360] (degrees)");
     } else if (name == "mu" || name == "n20" || name == "n02") {
       if (!(x > 0 && x <= 1)) fail("in (0, 1] (a visible ellipse)");
@@ -36,6 +36,22 @@ void checkDesiredRanges(const Task &task, const std::vector<std::string> &names,
 }
 
 }  // namespace
+
+bool isAngleFeature(const std::string &name) { return baseName(name).rfind("theta", 0) == 0; }
+
+std::string featureUnit(const std::string &name) {
+  const std::string base = baseName(name);
+  if (isAngleFeature(base)) return "rad";
+  if (base == "mu" || base == "n20" || base == "n11" || base == "n02") return "normalised^2";
+  return "normalised";
+}
+
+std::vector<double> toTaskFileUnits(const std::vector<std::string> &names, const std::vector<double> &values) {
+  std::vector<double> out = values;
+  for (size_t i = 0; i < names.size() && i < out.size(); ++i)
+    if (isAngleFeature(names[i])) out[i] *= 180.0 / M_PI;
+  return out;
+}
 
 void setDesiredFeatures(const Task &task, FeatureStack &stack) {
   if (task.desired_features) {
@@ -53,10 +69,8 @@ void setDesiredFeatures(const Task &task, FeatureStack &stack) {
     checkDesiredRanges(task, names, values);
     // Angles in the task file are degrees: θ of lines too.
     std::vector<double> radians = values;
-    for (size_t i = 0; i < names.size(); ++i) {
-      const auto colon = names[i].find(':');
-      if (names[i].compare(colon == std::string::npos ? 0 : colon + 1, 5, "theta") == 0) radians[i] *= M_PI / 180.0;
-    }
+    for (size_t i = 0; i < names.size(); ++i)
+      if (isAngleFeature(names[i])) radians[i] *= M_PI / 180.0;
     const auto slices = stack.split(radians);
     for (size_t k = 0; k < stack.blocks.size(); ++k) {
       try {

@@ -32,6 +32,7 @@ void FrameWriter::write(int iteration, const vpImage<vpRGBa> &I, bool force, lon
     char name[64];
     std::snprintf(name, sizeof name, "frame.%04ld.png", frame >= 0 ? frame : static_cast<long>(iteration));
     imageFiles().write(I, (std::filesystem::path(frames_dir_) / name).string());
+    ++pngs_written_;
   }
   if (video_path_.empty() || video_failed_) return;
   if (!video_) {
@@ -43,6 +44,14 @@ void FrameWriter::write(int iteration, const vpImage<vpRGBa> &I, bool force, lon
     }
   }
   video_->writer->write(I);
+  ++video_frames_;
+}
+
+void FrameWriter::printWhere(std::ostream &out) const {
+  if (pngs_written_ > 0)
+    out << "frames: " << (std::filesystem::path(frames_dir_) / "frame.%04d.png").string() << " (" << pngs_written_
+        << " saved)\n";
+  if (videoOpen() && video_frames_ > 0) out << "video: " << video_path_ << " (" << video_frames_ << " frames)\n";
 }
 
 }  // namespace primservo

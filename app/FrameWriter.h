@@ -4,6 +4,7 @@
 // OpenCV cannot open is a warning, not an error: the log is what matters.
 
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include <visp3/core/vpImage.h>
@@ -27,6 +28,9 @@ class FrameWriter {
   void write(int iteration, const vpImage<vpRGBa> &I, bool force = false, long frame = -1);
   /// Whether the video writer opened (after the first frame).
   bool videoOpen() const;
+  /// Says on `out` where the frames and the video went, one line each
+  /// ("video: out/moving.mp4 (300 frames)"); nothing when none was written.
+  void printWhere(std::ostream &out) const;
 
  private:
   std::string frames_dir_;
@@ -36,6 +40,7 @@ class FrameWriter {
   struct Video;
   std::unique_ptr<Video> video_;
   bool video_failed_ = false;
+  int pngs_written_ = 0, video_frames_ = 0;
 };
 
 }  // namespace primservo

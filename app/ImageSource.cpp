@@ -52,6 +52,7 @@ bool isVideoFile(const std::string &images) {
 }
 
 std::string ImageSource::fileOf(long index) const {
+  if (single_) return options_.images;
   // Only the conversion itself goes through snprintf: the folder and the rest
   // of the name are copied as they are (a '%' in them is not a format).
   char number[32];
@@ -65,9 +66,21 @@ std::string ImageSource::frameName() const { return isVideo() ? options_.images 
 void ImageSource::openPattern() {
   const fs::path path(options_.images);
   FramePattern &pattern = pattern_;
+  std::error_code exists_error;
+  if (path.filename().string().find('%') == std::string::npos && fs::is_regular_file(path, exists_error)) {
+    // One image: a sequence of a single frame, numbered 0.
+    if (options_.first > 0 || options_.last > 0)
+      throw ConfigError(options_.images, options_.first > 0 ? "--first" : "--last",
+                        "a single image is frame 0 (give a pattern such as image.%04d.png for a sequence)");
+    single_ = true;
+    present_ = {0};
+    first_ = last_ = next_ = 0;
+    checkHeaders();
+    return;
+  }
   if (!splitPattern(path.filename().string(), pattern))
     throw ConfigError(options_.images, kKey,
-                      "expected a printf pattern with one integer conversion (image.%04d.png) or a video file");
+                      "expected an image file, a printf pattern with one integer conversion (image.%04d.png) or a video file");
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   dir_ = path.has_parent_path() ? path.parent_path().string() : "";
   std::error_code error;

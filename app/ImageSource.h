@@ -87,6 +87,7 @@ class ImageSource {
   ImageSourceOptions options_;
   FramePattern pattern_;
   std::string dir_;  ///< folder of the numbered frames ("" for the current one)
+  bool single_ = false;  ///< --images names one image file: a sequence of one frame, number 0
   struct Video;
   std::unique_ptr<Video> video_;
   long first_ = 0, last_ = -1, step_ = 1;

@@ -14,8 +14,9 @@ void Progress::update(int iteration, double err_norm, const std::string &phase) 
   // On a terminal the line is rewritten in place; in a log, one line every 50 iterations.
   const int every = tty_ ? 5 : 50;
   if (iteration % every != 0 && iteration != total_ - 1) return;
+  // Iterations done out of the total: the last line reads total/total.
   std::fprintf(stderr, "%s[%s] iteration %d/%d  |s - s_d| %.3e  %s%s", tty_ ? "\r" : "", label_.c_str(),
-               iteration, total_, err_norm, phase.c_str(), tty_ ? "        " : "\n");
+               iteration + 1, total_, err_norm, phase.c_str(), tty_ ? "        " : "\n");
   std::fflush(stderr);
   open_ = tty_;
 }

@@ -173,6 +173,7 @@ void Renderer::prepareFrame(const vpHomogeneousMatrix &cMo) {
   cylinders_.clear();
   spheres_.clear();
   squares_.clear();
+  half_planes_.clear();
   std::vector<Vec3> corners;
   for (std::size_t index = 0; index < scene_.size(); ++index) {
     const int id = int(index) * kPartsPerPrimitive;
@@ -265,11 +266,36 @@ void Renderer::prepareFrame(const vpHomogeneousMatrix &cMo) {
               sq.has_outline = std::fabs(area2) > 1e-9;
             }
             squares_.push_back(sq);
+          } else if constexpr (std::is_same_v<T, LinePrimitive>) {
+            if (primitive.geometry && primitive.half_plane) prepareHalfPlane(primitive, cMo, id);
           }
-          // Lines, points and ellipses are not solids: nothing to draw.
+          // Points and ellipses are not solids: nothing to draw.
         },
         scene_[index]);
   }
+}
+
+void Renderer::prepareHalfPlane(const LinePrimitive &line, const vpHomogeneousMatrix &cMo, int id) {
+  HalfPlaneInView h;
+  const Vec3 d = normalized(rotateVector(cMo, line.direction));
+  h.s = normalized(rotateVector(cMo, *line.half_plane));
+  h.n = normalized(cross(d, h.s));
+  const Vec3 p = transformPoint(cMo, line.point);
+  h.nc = dot(h.n, p);
+  h.cs = dot(h.s, p);
+  h.id = id;
+  h.box = PixelBox{0, int(width_) - 1, 0, int(height_) - 1};
+  // The ray t d hits the plane at t = nc / (d.n), in front when sign(nc) d.n > 0,
+  // on the half-plane when s.(t d) >= cs, i.e. sign(nc) d.(nc s - cs n) >= 0.
+  h.has_outline = std::fabs(h.nc) > 1e-9;
+  if (h.has_outline) {
+    const double sigma = h.nc > 0 ? 1.0 : -1.0;
+    h.edges[0] = toPixels({sigma * (h.nc * h.s[0] - h.cs * h.n[0]), sigma * (h.nc * h.s[1] - h.cs * h.n[1]),
+                           sigma * (h.nc * h.s[2] - h.cs * h.n[2])},
+                          cam_);
+    h.edges[1] = toPixels({sigma * h.n[0], sigma * h.n[1], sigma * h.n[2]}, cam_);
+  }
+  half_planes_.push_back(h);
 }
 
 }  // namespace primservo

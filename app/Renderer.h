@@ -2,8 +2,10 @@
 // Renders the scene of a task from a camera pose into a grey-level image:
 // shaded primitives with anti-aliased silhouettes, optional blur and noise.
 //
-// What is drawn: cylinders (side, and end discs when `closed`), spheres and
-// squares. Lines, points and ellipses are not solids and are not drawn.
+// What is drawn: cylinders (side, and end discs when `closed`), spheres,
+// squares, and lines as the straight edge of a half-plane (the plane through
+// the line on the side of `LinePrimitive::half_plane`, flat and uniform like a
+// square). Points and ellipses are not drawn.
 //
 // Image model: a pinhole camera without distortion, u = u0 + px x,
 // v = v0 + py y with (x, y) = (X/Z, Y/Z); pixel (i, j) is the square
@@ -55,7 +57,7 @@ class Renderer {
  public:
   static constexpr double kAmbient = 140.0;     ///< grey at the limbs of cylinders and spheres
   static constexpr double kDiffuse = 80.0;      ///< added where the surface faces the camera
-  static constexpr double kSquareGrey = 200.0;  ///< uniform grey of squares
+  static constexpr double kSquareGrey = 200.0;  ///< uniform grey of squares and of lines' half-planes
 
   Renderer(std::vector<Primitive> scene, const vpCameraParameters &cam, unsigned width,
            unsigned height, const RenderSettings &settings);
@@ -111,6 +113,18 @@ class Renderer {
     bool has_outline = false;  ///< all corners in front: a convex quadrilateral
     std::array<HalfPlane, 4> edges;
   };
+  /// A line's half-plane in the camera frame: the points q of the plane
+  /// n.q = nc with s.q >= cs. Its image is the intersection of two image
+  /// half-planes: the side of the line's image, and the side of the plane's
+  /// vanishing line where the plane is in front of the camera.
+  struct HalfPlaneInView {
+    Vec3 n, s;       ///< unit normal of the plane, unit in-plane direction away from the line
+    double nc, cs;   ///< n.p and s.p for a point p of the line
+    int id;
+    PixelBox box;
+    bool has_outline = false;  ///< the camera is off the plane: `edges` bound its image
+    std::array<HalfPlane, 2> edges;
+  };
   /// What the ray through one image point sees: grey level and surface id
   /// (primitive index * 4 + part, or -1 for the background).
   struct Sample {
@@ -120,6 +134,11 @@ class Renderer {
   };
 
   void prepareFrame(const vpHomogeneousMatrix &cMo);
+  void prepareHalfPlane(const LinePrimitive &line, const vpHomogeneousMatrix &cMo, int id);
+  /// Cylinders, spheres, squares and half-planes of the frame (the spans' stride).
+  std::size_t primitivesInView() const {
+    return cylinders_.size() + spheres_.size() + squares_.size() + half_planes_.size();
+  }
   PixelBox projectedBox(const std::vector<Vec3> &corners_in_camera) const;
   void computeSpans();
   Span sphereSpan(const SphereInView &s, int i) const;
@@ -148,10 +167,11 @@ class Renderer {
   std::array<std::uint8_t, GaussianNoise::kLevels> noisy_background_;  ///< the plain background plus each level
 
   // Per-frame data: the scene in the camera frame, and each row's spans
-  // (cylinders, then spheres, then squares).
+  // (cylinders, then spheres, then squares, then half-planes).
   std::vector<CylinderInView> cylinders_;
   std::vector<SphereInView> spheres_;
   std::vector<SquareInView> squares_;
+  std::vector<HalfPlaneInView> half_planes_;
   std::vector<Span> spans_;      ///< height × primitives
   std::vector<Span> row_span_;   ///< union of each row's spans
   std::size_t supersampled_ = 0;

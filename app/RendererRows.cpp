@@ -45,7 +45,7 @@ Renderer::Span Renderer::sphereSpan(const SphereInView &s, int i) const {
 
 void Renderer::computeSpans() {
   const int H = int(height_), W = int(width_);
-  const std::size_t P = cylinders_.size() + spheres_.size() + squares_.size();
+  const std::size_t P = primitivesInView();
   spans_.assign(std::size_t(H) * P, Span{});
   for (int i = 0; i < H; ++i) {
     Span *row = P ? &spans_[std::size_t(i) * P] : nullptr;
@@ -63,6 +63,7 @@ void Renderer::computeSpans() {
     for (const auto &s : spheres_)
       row[p++] = (i < s.box.imin || i > s.box.imax || s.box.jmin > s.box.jmax) ? Span{} : sphereSpan(s, i);
     for (const auto &q : squares_) row[p++] = polygonSpan(q.box, q.has_outline, q.edges.data(), 4);
+    for (const auto &h : half_planes_) row[p++] = h.has_outline ? polygonSpan(h.box, true, h.edges.data(), 2) : Span{};
     for (std::size_t k = 0; k < P; ++k)
       if (row[k].lo <= row[k].hi) all.lo = std::min(all.lo, row[k].lo), all.hi = std::max(all.hi, row[k].hi);
     all.lo = std::max(all.lo, 0), all.hi = std::min(all.hi, W - 1);
@@ -129,6 +130,14 @@ Renderer::Sample Renderer::castRay(double x, double y, const Span *spans, int j)
         std::fabs(t * rayDot(x, y, s.e2) - s.c2) <= s.half_side)
       offer(t, kSquareGrey, s.id);
   }
+  for (const HalfPlaneInView &h : half_planes_) {
+    if (!spans[p++].contains(j)) continue;
+    const double dn = rayDot(x, y, h.n);
+    if (std::fabs(dn) < 1e-12) continue;
+    const double t = h.nc / dn;
+    if (t <= kNearDepth || t >= best.depth) continue;
+    if (t * rayDot(x, y, h.s) >= h.cs) offer(t, kSquareGrey, h.id);
+  }
   return best;
 }
 
@@ -141,7 +150,7 @@ int Renderer::idAt(int i, int j) const {
 }
 
 void Renderer::castPixelCentres(bool background_everywhere) {
-  const std::size_t P = cylinders_.size() + spheres_.size() + squares_.size();
+  const std::size_t P = primitivesInView();
   for (int i = 0; i < int(height_); ++i) {
     const Span &all = row_span_[i];
     const Span *spans = &spans_[std::size_t(i) * P];
@@ -163,7 +172,7 @@ void Renderer::castPixelCentres(bool background_everywhere) {
 void Renderer::resolveSilhouettes() {
   supersampled_ = 0;
   const int W = int(width_), H = int(height_);
-  const std::size_t P = cylinders_.size() + spheres_.size() + squares_.size();
+  const std::size_t P = primitivesInView();
   for (int i = 0; i < H; ++i) {
     const Span &all = row_span_[i];
     const Span *spans = &spans_[std::size_t(i) * P];
@@ -283,12 +292,17 @@ bool Renderer::exactCoverage(int i, int j, int id, const std::array<Sample, 4> &
     if (!q.has_outline) return false;
     return mix(coverPixel(j, i, q.edges.data(), 4), kSquareGrey);
   }
+  for (const HalfPlaneInView &h : half_planes_) {
+    if (surface != h.id) continue;
+    if (!h.has_outline) return false;
+    return mix(coverPixel(j, i, h.edges.data(), 2), kSquareGrey);
+  }
   return false;
 }
 
 /// The box filter by supersampling: the mean over the subsamples of the pixel square.
 float Renderer::supersample(int i, int j) const {
-  const std::size_t P = cylinders_.size() + spheres_.size() + squares_.size();
+  const std::size_t P = primitivesInView();
   const Span *spans = &spans_[std::size_t(i) * P];
   const double bg = backgroundAt(std::size_t(i) * width_ + j);
   double sum = 0;

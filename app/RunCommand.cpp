@@ -300,6 +300,7 @@ int runRecorded(const RunOptions &options) {
   }
   progress.finish();
   summary("");
+  if (!options.quiet) frames.printWhere(std::cerr);
   return finishRun(outcome, options.out_dir, options.quiet, " and not recovered");
 }
 

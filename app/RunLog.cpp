@@ -18,17 +18,29 @@ RunLog::RunLog(const std::string &out_dir, size_t feature_count, bool simulate)
   const std::string path = (std::filesystem::path(out_dir) / "log.csv").string();
   csv_.open(path);
   if (!csv_) throw std::invalid_argument("--out " + out_dir + ": cannot write " + path);
-  csv_ << "iter,t,tracked,err_norm";
-  for (const char *prefix : {"s_", "sd_"})
-    for (size_t i = 0; i < feature_count; ++i) csv_ << "," << prefix << i;
-  csv_ << ",v_x,v_y,v_z,w_x,w_y,w_z";
-  if (simulate_) {
-    for (size_t i = 0; i < feature_count; ++i) csv_ << ",gt_" << i;
-    csv_ << ",cam_tx,cam_ty,cam_tz,cam_rx,cam_ry,cam_rz";
-  }
-  csv_ << "," << kSafetyColumns;
+  const auto columns = logColumnUnits(std::vector<std::string>(feature_count, ""), simulate);
+  for (size_t k = 0; k < columns.size(); ++k) csv_ << (k ? "," : "") << columns[k].first;
   csv_ << "\n" << std::setprecision(10);
   csv_.flush();
+}
+
+std::vector<std::pair<std::string, std::string>> logColumnUnits(const std::vector<std::string> &feature_units,
+                                                                bool simulate) {
+  std::vector<std::pair<std::string, std::string>> columns = {
+      {"iter", "iteration"}, {"t", "s"}, {"tracked", "0/1"}, {"err_norm", "norm of s - s_d in the units of s"}};
+  for (const char *prefix : {"s_", "sd_"})
+    for (size_t i = 0; i < feature_units.size(); ++i) columns.push_back({prefix + std::to_string(i), feature_units[i]});
+  const char *velocity[6][2] = {{"x", "m/s"}, {"y", "m/s"}, {"z", "m/s"}, {"x", "rad/s"}, {"y", "rad/s"}, {"z", "rad/s"}};
+  for (int i = 0; i < 6; ++i) columns.push_back({std::string(i < 3 ? "v_" : "w_") + velocity[i][0], velocity[i][1]});
+  if (simulate) {
+    for (size_t i = 0; i < feature_units.size(); ++i) columns.push_back({"gt_" + std::to_string(i), feature_units[i]});
+    for (const char *axis : {"tx", "ty", "tz"}) columns.push_back({std::string("cam_") + axis, "m"});
+    for (const char *axis : {"rx", "ry", "rz"}) columns.push_back({std::string("cam_") + axis, "rad (theta u)"});
+  }
+  columns.push_back({"saturated", "0/1"});
+  for (int i = 0; i < 6; ++i)
+    columns.push_back({std::string(i < 3 ? "vcmd_" : "wcmd_") + velocity[i][0], velocity[i][1]});
+  return columns;
 }
 
 void RunLog::write(const LogRow &row) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,11 @@ class RunLog {
   bool simulate_;
   std::ofstream csv_;
 };
+
+/// log.csv's columns in order, each with its unit (`feature_units`: the unit
+/// of each feature of s, e.g. "rad" for θ): the header, and summary.json's `log_units`.
+std::vector<std::pair<std::string, std::string>> logColumnUnits(const std::vector<std::string> &feature_units,
+                                                                bool simulate);
 
 /// Median and 99th percentile of per-iteration durations of one stage.
 class StageTimes {

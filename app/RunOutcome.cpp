@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "Cli.h"
+#include "DesiredFeatures.h"
+#include "RunLog.h"
 
 namespace primservo {
 
@@ -29,7 +31,17 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
   auto optional = [](const std::optional<int> &x) { return x ? nlohmann::json(*x) : nlohmann::json(); };
   nlohmann::json secondary = nlohmann::json::array();
   for (const auto &s : task.secondary)
-    secondary.push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity}, {"from", s.from}, {"to", s.to}});
+    secondary.push_back({{"axis", cameraAxisName(s.axis)}, {"velocity", s.velocity},
+                         {"unit", cameraAxisName(s.axis)[0] == 'v' ? "m/s" : "rad/s"}, {"from", s.from}, {"to", s.to}});
+  // Units: SI here (θ in radians, names or `*_units` say so); `for_task_file`
+  // holds s_d as a task file's desired_features takes it (θ in degrees).
+  const std::vector<std::string> names = session.featureNames();
+  std::vector<std::string> feature_units;
+  for (const auto &name : names) feature_units.push_back(featureUnit(name));
+  nlohmann::json log_units = nlohmann::json::object();
+  for (const auto &[column, unit] : logColumnUnits(feature_units, mode == "simulate")) log_units[column] = unit;
+  nlohmann::json for_task_file = {{"desired_features", toTaskFileUnits(names, session.s_d())}};
+  if (task.desired_depth) for_task_file["desired_depth"] = *task.desired_depth;
   JudgeInput judge;
   judge.names = session.featureNames();
   judge.s_d = session.s_d();
@@ -44,8 +56,11 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"mode", mode},
           {"task_file", task_path},
           {"iterations", outcome.iterations_done},
-          {"feature_names", session.featureNames()},
-          {"desired_features", session.s_d()},
+          {"feature_names", names},
+          {"feature_units", feature_units},
+          {"desired_features_rad", session.s_d()},
+          {"for_task_file", for_task_file},
+          {"log_units", log_units},
           // Converged, convergence_iteration, phases, pose_error: see ConvergenceCriteria.h.
           {"convergence_threshold", task.control.convergence_threshold},
           {"final_err_norm", std::isfinite(outcome.final_err) ? nlohmann::json(outcome.final_err) : nlohmann::json()},
@@ -57,15 +72,19 @@ nlohmann::json commonSummary(const Task &task, const ServoSession &session, cons
           {"saturated_iterations", outcome.saturated_count},
           {"rank", session.linkage().rank},
           {"linkage", session.linkage().name},
+          {"linkage_paper", session.linkage().paper_name.empty() ? nlohmann::json() : nlohmann::json(session.linkage().paper_name)},
           {"control", {{"lambda", task.control.adaptive_lambda
                                       ? nlohmann::json{{"zero", (*task.control.adaptive_lambda)[0]},
                                                        {"infinity", (*task.control.adaptive_lambda)[1]},
                                                        {"slope", (*task.control.adaptive_lambda)[2]}}
                                       : nlohmann::json(task.control.lambda)},
-                       {"dt", task.control.dt}, {"iterations", task.control.iterations},
+                       // run: the sequence sets the loop's length, not control.iterations
+                       {"dt", task.control.dt},
+                       {"iterations", mode == "simulate" ? nlohmann::json(task.control.iterations)
+                                                         : nlohmann::json(outcome.iterations_done)},
                        {"target_motion_estimation", task.control.target_motion.has_value()},
-                       {"max_velocity", {task.control.max_velocity.translation,
-                                         task.control.max_velocity.rotation * 180.0 / M_PI}}}},
+                       {"max_velocity_m_s", task.control.max_velocity.translation},
+                       {"max_velocity_rad_s", task.control.max_velocity.rotation}}},
           {"secondary", secondary}};
   summary.update(criteria);
   return summary;

@@ -38,6 +38,15 @@ std::array<Vec3, 2> squareEdgeFrame(const SquarePrimitive &square) {
   return {e1, e2};
 }
 
+Vec3 defaultHalfPlane(const LinePrimitive &line, const Vec3 &camera_in_object) {
+  const Vec3 d = normalized(line.direction);
+  Vec3 v{camera_in_object[0] - line.point[0], camera_in_object[1] - line.point[1], camera_in_object[2] - line.point[2]};
+  const double along = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
+  for (int i = 0; i < 3; ++i) v[i] -= along * d[i];  // from the line's nearest point to the camera
+  // s = v̂ × d gives d × s = v̂ (d·d) − d (d·v̂) = v̂.
+  return normalized(cross(normalized(v), d));
+}
+
 std::array<Vec3, 4> squareCorners(const SquarePrimitive &square) {
   const auto [e1, e2] = squareEdgeFrame(square);
   const double h = square.side / 2;

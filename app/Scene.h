@@ -51,12 +51,16 @@ struct SquarePrimitive {
   std::optional<ImageInit> init;  ///< run: its four corners in the first frame, in either order around it
 };
 
-/// Infinite 3D line (not drawn by the renderer: it has no surface), or a
-/// line known only in the image when `geometry` is false.
+/// Infinite 3D line, or a line known only in the image when `geometry` is
+/// false. simulate draws it as the straight edge of a half-plane: the plane
+/// through the line that holds `half_plane`, on the side `half_plane` points
+/// to (a unit vector orthogonal to `direction`; the task file's `half_plane`,
+/// else the one facing the desired camera, see defaultHalfPlane()).
 struct LinePrimitive {
   Vec3 point{0, 0, 0};
   Vec3 direction{1, 0, 0};
   bool geometry = true;
+  std::optional<Vec3> half_plane;
   std::optional<ImageInit> init;
 };
 
@@ -78,6 +82,11 @@ std::string primitiveTypeName(const Primitive &primitive);
 /// Two orthonormal in-plane directions (e1, e2) of a square, with e1 x e2 = normal.
 /// The square's corners are center ± side/2 e1 ± side/2 e2.
 std::array<Vec3, 2> squareEdgeFrame(const SquarePrimitive &square);
+
+/// The side s of a line's half-plane that makes the half-plane face a camera
+/// at `camera_in_object`: s is a unit vector orthogonal to the line's
+/// direction d, and the plane's normal d × s points from the line to the camera.
+Vec3 defaultHalfPlane(const LinePrimitive &line, const Vec3 &camera_in_object);
 
 /// The four corners of a square in the object frame, counter-clockwise about the normal.
 std::array<Vec3, 4> squareCorners(const SquarePrimitive &square);

@@ -39,10 +39,16 @@ void checkSimulatable(const Task &task) {
   if (!task.cMo) throw ConfigError(task.source, "pose.initial", "missing key (simulate starts the camera there)");
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
+    const std::string key = "scene[" + std::to_string(k) + "]";
+    if (const auto *line = std::get_if<LinePrimitive>(&p)) {
+      if (!line->geometry)
+        throw ConfigError(task.source, key + ".point", "a line known only in the image cannot be rendered (give point and direction)");
+      continue;  // drawn as the straight edge of a half-plane
+    }
     if (!std::holds_alternative<CylinderPrimitive>(p) && !std::holds_alternative<SpherePrimitive>(p) &&
         !std::holds_alternative<SquarePrimitive>(p))
-      throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
-                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use cylinder, sphere or square)");
+      throw ConfigError(task.source, key + ".type",
+                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use cylinder, sphere, square or line)");
   }
 }
 
@@ -170,6 +176,7 @@ int runSimulate(const SimulateOptions &options) {
   }
   progress.finish();
   summary("");
+  if (!options.quiet) frames.printWhere(std::cerr);
   return finishRun(outcome, options.out_dir, options.quiet);
 }
 

@@ -166,6 +166,13 @@ Task parseTask(const std::string &yaml_text, const std::string &source, const st
 
   for (const auto &[pose, key] : {std::pair{task.cdMo, "pose.desired"}, std::pair{task.cMo, "pose.initial"}}) {
     if (!pose) continue;
+    // A line's half-plane (simulate's rendering) faces the desired camera unless the file says which way.
+    const vpColVector c = pose->inverse().getTranslationVector();
+    for (auto *scene : {&task.scene, &task.render.scene})
+      for (auto &primitive : *scene)
+        if (auto *l = std::get_if<LinePrimitive>(&primitive); l && l->geometry && !l->half_plane &&
+                                                               distanceToLine(c, l->point, l->direction) > 1e-6)
+          l->half_plane = defaultHalfPlane(*l, Vec3{c[0], c[1], c[2]});
     checkVisible(task, task.scene, *pose, key, "scene");
     if (!task.render.scene.empty()) checkVisible(task, task.render.scene, *pose, key, "render.scene");
   }

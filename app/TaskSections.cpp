@@ -83,12 +83,22 @@ Primitive readPrimitive(const Reader &r) {
     return s;
   }
   if (type == "line") {
-    r.onlyKeys({"type", "point", "direction", "init"});
+    r.onlyKeys({"type", "point", "direction", "half_plane", "init"});
     LinePrimitive l;
     l.geometry = r.has("point") || r.has("direction");
     if (l.geometry) {
       l.point = r.point("point");
       l.direction = r.unitVector("direction");
+    }
+    if (r.has("half_plane")) {
+      if (!l.geometry) r.fail("half_plane", "a line known only in the image is not rendered (give point and direction)");
+      Vec3 side = r.unitVector("half_plane");
+      const double along = side[0] * l.direction[0] + side[1] * l.direction[1] + side[2] * l.direction[2];
+      if (std::fabs(along) > 0.9998) r.fail("half_plane", "parallel to the line's direction (within 1 degree)");
+      for (int i = 0; i < 3; ++i) side[i] -= along * l.direction[i];
+      const double n = std::sqrt(side[0] * side[0] + side[1] * side[1] + side[2] * side[2]);
+      for (int i = 0; i < 3; ++i) side[i] /= n;
+      l.half_plane = side;
     }
     l.init = readInit(r, 2, "a line");
     if (l.init && !l.init->automatic() && l.init->points.size() != 2)

@@ -136,7 +136,12 @@ TrackerSeed seedFromGeometry(const Primitive &primitive, const vpHomogeneousMatr
                                        height, "edge " + std::to_string(k + 1)));
   } else if (const auto *l = std::get_if<LinePrimitive>(&primitive)) {
     if (!l->geometry) throw std::invalid_argument("a line known only in the image needs init points");
-    const double reach = 10.0;
+    // A long segment of the line, both ends in front of the camera (at least half the point's depth).
+    const vpColVector p = transform(cMo, l->point);
+    const vpRotationMatrix R = cMo.getRotationMatrix();
+    const double dz = R[2][0] * l->direction[0] + R[2][1] * l->direction[1] + R[2][2] * l->direction[2];
+    double reach = 10.0;
+    if (p[2] > 0 && std::fabs(dz) > 1e-12) reach = std::min(reach, 0.5 * p[2] / std::fabs(dz));
     const Vec3 a{l->point[0] - reach * l->direction[0], l->point[1] - reach * l->direction[1],
                  l->point[2] - reach * l->direction[2]};
     const Vec3 b{l->point[0] + reach * l->direction[0], l->point[1] + reach * l->direction[1],

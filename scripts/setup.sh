@@ -35,21 +35,48 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # The package is (re)installed when what the extension is built from changed:
-# a stamp holds a hash of pyproject.toml, the CMake files, the C++ sources and
-# the list of Python files (an editable install maps the files it knew of).
+# a stamp holds a hash of the checkout's path, pyproject.toml, the CMake files,
+# the C++ sources and the list of Python files (an editable install maps the
+# files it knew of, by absolute path).
 VENV=.venv
 STAMP=$VENV/.primservo-installed
+here=$(pwd -P)
 if [ -f pyproject.toml ]; then
+  # A copied or moved checkout: a venv holds its own absolute path (the
+  # scripts' #! lines, bin/activate) and the editable install maps the old
+  # checkout's files, so the harness would import the old code and run the
+  # old executable. Such a venv is made again here; build-python/ (a CMake
+  # folder) is configured afresh.
+  if [ -x $VENV/bin/python ] && [ -f $VENV/bin/pip ]; then
+    made_for=$(head -1 $VENV/bin/pip | sed -n 's|^#!\(.*\)/bin/python[0-9.]*$|\1|p')
+    if [ "$(realpath -m "${made_for:-?}")" != "$(realpath -m $VENV)" ]; then
+      echo "setup: $VENV was made for ${made_for:-another path}, not $here/$VENV (a copied or moved checkout): making it again"
+      rm -rf $VENV
+    fi
+  fi
+  for dir in build-python/*/; do
+    if [ -f "$dir/CMakeCache.txt" ]; then bash scripts/fresh_build_dir.sh . "${dir%/}"; fi
+  done
   if [ ! -x $VENV/bin/python ]; then
     echo "setup: creating the Python virtual environment in $VENV"
     python3 -m venv $VENV
   fi
   fingerprint=$( {
+    echo "$here"  # the checkout's path: the editable install maps files by absolute path
     sha1sum pyproject.toml
     find . -path ./build -prune -o -path ./build-python -prune -o -path ./.venv -prune -o -path ./out -prune -o \
       \( -name CMakeLists.txt -o -name '*.cpp' -o -name '*.h' \) -type f -print | LC_ALL=C sort | xargs sha1sum
     find python/primservo python/primservo_harness -name '*.py' -type f | LC_ALL=C sort
   } | sha1sum | cut -d' ' -f1)
+  # The editable install must map this checkout (pip may have installed another one into this venv).
+  if [ -f $STAMP ]; then
+    harness_origin=$($VENV/bin/python -c 'import importlib.util as u; s = u.find_spec("primservo_harness"); print(s.origin if s else "")' 2>/dev/null || true)
+    case "$(realpath -m "${harness_origin:-/nowhere}")" in
+      "$here"/python/*) ;;
+      *) echo "setup: $VENV imports the harness from ${harness_origin:-nowhere}, not from $here: installing it again"
+         rm -f $STAMP ;;
+    esac
+  fi
   if [ ! -f $STAMP ] || [ "$(cat $STAMP)" != "$fingerprint" ]; then
     echo "setup: building primservo._core and installing primservo + the harness into $VENV (editable)"
     $VENV/bin/python -m pip install -q --upgrade pip
@@ -64,4 +91,4 @@ if [ -f pyproject.toml ]; then
     echo "$fingerprint" > $STAMP
   fi
 fi
-echo "setup: ready (Debian packages present, $VENV up to date)"
+echo "setup: ready (Debian packages present, $VENV up to date for $here)"

@@ -17,7 +17,7 @@ class Linkage:
 
     ``kernel`` is 6×m, one column per free motion (a unit screw (v, ω), camera frame):
     the camera motions T_c with L T_c = 0 (eq. 8). ``name`` is "rigid",
-    "prismatic/revolute", "ball-and-socket", ...; ``free_motions`` says each column in words.
+    "cylindrical" (the paper's "prismatic/revolute"), "ball-and-socket", ...; ``free_motions`` says each column in words.
     For a task, ``feature_names``, ``desired_features`` (s_d) and ``L`` (at s_d) are set too.
     """
 

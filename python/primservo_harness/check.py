@@ -313,13 +313,14 @@ def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate",
     """Run (unless ``existing``) and evaluate; returns (results, run_dir). ``extra``: more
     arguments of primservo (``--first``, ``--step``...)."""
     from . import taskfile as tf
-    from .runner import find_primservo, run_primservo
+    from .runner import locate_primservo, run_primservo, say_which_primservo
 
     task = tf.load_task(task_path)
     run_dir = Path(out_dir) if out_dir else Path("out") / "check" / task.name
     rc, err = 0, ""
     if not existing:
-        exe = find_primservo(primservo)
+        exe, origin = locate_primservo(primservo)
+        say_which_primservo("check", exe, origin)
         proc = run_primservo(exe, mode, task_path, run_dir, images, extra=extra)
         rc, err = proc.returncode, proc.stderr
     try:

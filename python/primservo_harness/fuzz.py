@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 import random
 import shutil
 import subprocess
@@ -213,7 +212,7 @@ def _log_problem(out_dir):
         return f"no readable log: {exc}"
     try:
         summary = json.loads((Path(out_dir) / "summary.json").read_text())
-        v_max, w_max_deg = summary["control"]["max_velocity"]
+        v_max, w_max = summary["control"]["max_velocity_m_s"], summary["control"]["max_velocity_rad_s"]
     except (OSError, ValueError, KeyError, TypeError) as exc:
         return f"no readable summary: {exc}"
     v = np.column_stack([cols[k] for k in VELOCITY]) if all(k in cols for k in VELOCITY) else None
@@ -221,7 +220,7 @@ def _log_problem(out_dir):
         return "log without v_x..w_z"
     if not np.all(np.isfinite(v)):
         return "non-finite velocity sent"
-    limit = np.array([v_max] * 3 + [math.radians(w_max_deg)] * 3) * (1 + 1e-9)
+    limit = np.array([v_max] * 3 + [w_max] * 3) * (1 + 1e-9)
     if np.any(np.abs(v) > limit):
         return "velocity beyond control.max_velocity"
     return ""

@@ -14,7 +14,8 @@ SPEC keys::
 Writes ``image.%04d.png`` (frame 0 first), ``mask.%04d.png`` (which pixels show which
 primitive: k + 1 for scene primitive k, 0 elsewhere), ``ground_truth.csv`` (``frame``, cMo
 pose ``cMo_tx..cMo_rz``, camera pose in the object frame ``cam_tx..cam_rz`` — θu in radians —
-the exact features under their task names, lines aligned frame to frame starting from s_d,
+the exact features under their task names (θ in radians; every column's unit in
+``ground_truth_units.json``), lines aligned frame to frame starting from s_d,
 ``visible`` (``k:visible`` with several primitives): the fraction of each primitive's contour
 inside the image, and ``distractor:rho, distractor:theta`` when a board is a distractor
 (see :mod:`primservo_harness.props`); with motion blur every feature is the mid-exposure
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -97,6 +99,18 @@ def extra_ground_truth(task, scene, poses, cam, props, names, gt):
             rho, th = F.line3d_features(se3.transform_point(cMo, P), se3.transform_direction(cMo, d))
             row += list(F.align_line(rho, th, s[i], s[i + 1]))
     return cols, np.array(rows, dtype=float).reshape(len(poses), len(cols))
+
+
+def write_ground_truth_units(path, pose_columns, feature_columns):
+    """ground_truth.csv's columns with their units (SI, θ and θu in radians), as summary.json's
+    ``log_units`` gives log.csv's."""
+    units = {"frame": "frame"}
+    for c in pose_columns:
+        units[c] = "m" if c[-2] == "t" else "rad (theta u)"
+    for c in feature_columns:
+        base = c.split(":")[-1]
+        units[c] = "fraction of the contour in view" if base == "visible" else tf.feature_unit(c)
+    Path(path).write_text(json.dumps(units, indent=1) + "\n")
 
 
 def init_points(prim, cMo, cam, edge=None):
@@ -211,6 +225,7 @@ def generate(spec_path, out_dir, workers=None, frames=None):
         for k, (cMo, s, e) in enumerate(zip(poses, gt, extra)):
             w.writerow([k] + [f"{x:.12g}" for x in np.concatenate(
                 [se3.matrix_to_pose(cMo), se3.matrix_to_pose(se3.inverse(cMo)), s, e])])
+    write_ground_truth_units(out / "ground_truth_units.json", pose_cols + cam_cols, names + extra_names)
 
     out_task = copy.deepcopy(raw)
     if isinstance(out_task.get("render"), dict):  # primservo rejects the harness's own render keys

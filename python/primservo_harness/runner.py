@@ -19,21 +19,42 @@ class HarnessError(RuntimeError):
 REPO_BUILD = Path(__file__).resolve().parents[2] / "build" / "primservo"
 
 
-def find_primservo(explicit=None):
-    """--primservo PATH, else $PRIMSERVO, else `primservo` on PATH, else the checkout's build/primservo."""
+def locate_primservo(explicit=None):
+    """(path, where it came from): --primservo PATH, else $PRIMSERVO, else `primservo` on
+    PATH, else the checkout's build/primservo."""
     for cand, origin in ((explicit, "--primservo"), (os.environ.get("PRIMSERVO"), "$PRIMSERVO")):
         if cand:
             p = Path(cand)
             if not (p.is_file() and os.access(p, os.X_OK)):
                 raise HarnessError(f"{origin}={cand}: not an executable file")
-            return p
+            return p, origin
     found = shutil.which("primservo")
     if found:
-        return Path(found)
+        return Path(found), "PATH"
     if REPO_BUILD.is_file() and os.access(REPO_BUILD, os.X_OK):
-        return REPO_BUILD
+        return REPO_BUILD, "the harness's checkout"
     raise HarnessError("primservo executable not found: give --primservo PATH, set PRIMSERVO, put it on PATH "
                        f"or build {REPO_BUILD} (make demo)")
+
+
+def find_primservo(explicit=None):
+    """The executable of :func:`locate_primservo`."""
+    return locate_primservo(explicit)[0]
+
+
+def say_which_primservo(command, exe, origin=None, stream=None):
+    """One line on stderr naming what `command` runs: the executable's absolute path (and
+    where it was found), or the primservo module's folder in process — in a copied or moved
+    checkout the one that ran is not always the one you think."""
+    import sys
+    stream = stream or sys.stderr
+    if exe is None or str(exe) == IN_PROCESS:
+        import importlib.util
+        spec = importlib.util.find_spec("primservo")
+        where = Path(spec.origin).resolve().parent if spec and spec.origin else "?"
+        print(f"{command}: running primservo in process, module {where}", file=stream)
+    else:
+        print(f"{command}: running {Path(exe).resolve()}" + (f" (from {origin})" if origin else ""), file=stream)
 
 
 IN_PROCESS = "in-process"

@@ -61,6 +61,7 @@ def simulate(task, out_dir, feature_noise=0.0, seed=1, iterations=None, converge
                 [s, s_d, v, gt, se3.matrix_to_pose(se3.inverse(cMo))])])
             cMo = se3.integrate(cMo, v, dt)
     summary = {"name": task.name, "mode": "simulate", "iterations": n_it, "feature_names": names,
+               "feature_units": [tf.feature_unit(n) for n in names],
                "converged": conv_it is not None, "convergence_iteration": conv_it, "final_err_norm": err,
                "tracking_lost": False, "lost_at": None, "reason": "", "rank": info["rank"],
                "linkage": info["linkage"], "timing_us": {}, "task": tf._plain(task.raw)}

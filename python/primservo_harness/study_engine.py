@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from .runner import HarnessError, find_primservo
+from .runner import HarnessError, locate_primservo, say_which_primservo
 from .study_results import write_tables
 from .study_runners import run_one
 from .study_spec import SpecError, load_spec
@@ -93,19 +93,21 @@ def _terminate_as_interrupt(signum, frame):
 
 
 def _check_runner(spec, exe):
-    """The runner the spec asks for exists here (else one line naming the key); returns the executable."""
+    """The runner the spec asks for exists here (else one line naming the key); returns
+    (the executable, where it was found), or (None, None) for runner: python."""
     if spec.runner == "python":
         import importlib.util
         if importlib.util.find_spec("primservo") is None:
             raise SpecError(f"{spec.path}: runner: python needs the primservo Python module (pip install .)")
-        return None
-    exe = str(find_primservo(exe))
+        return None, None
+    found, origin = locate_primservo(exe)
+    exe = str(found)
     if spec.mode == "geometric":
         import subprocess
         help_text = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60).stdout
         if "--geometric" not in help_text:
             raise SpecError(f"{spec.path}: mode: geometric needs `primservo simulate --geometric`, which {exe} lacks")
-    return exe
+    return exe, origin
 
 
 def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, exe=None, quiet=False):
@@ -113,7 +115,8 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     spec = load_spec(spec_path)
     out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
     _open_folder(spec, out)
-    exe = _check_runner(spec, exe)
+    exe, origin = _check_runner(spec, exe)
+    say_which_primservo("sweep", exe, origin)
     n = spec.total if runs is None else min(int(runs), spec.total)
     if n < 1:
         raise SpecError(f"--runs: expected >= 1, got {runs}")

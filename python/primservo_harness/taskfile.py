@@ -133,6 +133,16 @@ def feature_names(scene):
     return names
 
 
+def feature_unit(name):
+    """The SI unit of a feature's value in the files for machines (log.csv, ground_truth.csv,
+    summary.json), as `primservo` names it in ``feature_units``: "rad" (θ), "normalised^2"
+    (μ, n20, n11, n02), else "normalised" (image coordinates over the focal length)."""
+    base = name.split(":")[-1]
+    if base.startswith("theta"):
+        return "rad"
+    return "normalised^2" if base in ("mu", "n20", "n11", "n02") else "normalised"
+
+
 def _normalise_primitive(p, i):
     key = f"scene[{i}]"
     if not isinstance(p, dict) or "type" not in p:

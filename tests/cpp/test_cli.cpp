@@ -26,7 +26,7 @@ TEST(Cli, LinkageOfThePaperTasks) {
     const char *linkage;
     size_t free;
   };
-  for (const Expected &e : {Expected{"cylinder", 4, "prismatic/revolute", 2}, Expected{"sphere", 3, "ball-and-socket", 3},
+  for (const Expected &e : {Expected{"cylinder", 4, "cylindrical", 2}, Expected{"sphere", 3, "ball-and-socket", 3},
                             Expected{"square", 6, "rigid", 0}}) {
     const auto r = runPrimservo("linkage " + shippedTask(e.task) + " --json");
     ASSERT_EQ(r.status, 0) << r.err;
@@ -46,7 +46,7 @@ TEST(Cli, LinkageOfThePaperTasks) {
 TEST(Cli, LinkageTableNamesTheFreeMotions) {
   const auto r = runPrimservo("linkage " + shippedTask("cylinder"));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("prismatic/revolute"), std::string::npos);
+  EXPECT_NE(r.out.find("cylindrical (the paper's prismatic/revolute; 2 free motions)"), std::string::npos);
   EXPECT_NE(r.out.find("translation along y"), std::string::npos);
   EXPECT_NE(r.out.find("rotation about y through (0.000, 0.000, 1.000) m"), std::string::npos) << r.out;
 }

@@ -146,7 +146,7 @@ TEST(SimulateCriteria, SphereTwentyFiveCentimetresTooFarIsNotConverged) {
   EXPECT_FALSE(s["converged"].get<bool>());
   EXPECT_TRUE(s["convergence_iteration"].is_null());
   EXPECT_NEAR(s["pose_error"]["translation_mm"].get<double>(), 250.0, 10.0);
-  EXPECT_NEAR(s["feature_thresholds"]["mu"].get<double>(), 0.02 * s["desired_features"][2].get<double>(), 1e-12);
+  EXPECT_NEAR(s["feature_thresholds"]["mu"].get<double>(), 0.02 * s["desired_features_rad"][2].get<double>(), 1e-12);
 }
 
 TEST(SimulateCriteria, ConvergedSphereHasSmallPoseError) {

@@ -156,7 +156,7 @@ std::string judge(const CliResult &r, bool simulate, const std::string &out_dir)
   std::ifstream summary_file(out_dir + "/summary.json");
   const auto summary = nlohmann::json::parse(summary_file, nullptr, false);
   if (summary.is_discarded()) return "no summary";
-  const double v_max = summary["control"]["max_velocity"][0], w_max = summary["control"]["max_velocity"][1].get<double>() * M_PI / 180;
+  const double v_max = summary["control"]["max_velocity_m_s"], w_max = summary["control"]["max_velocity_rad_s"];
   std::ifstream log(out_dir + "/log.csv");
   std::string line;
   std::getline(log, line);

@@ -73,7 +73,8 @@ TEST(Linkage, CylinderIsPrismaticRevoluteAboutItsAxis) {
   EXPECT_EQ(a.rank, 4u);
   ASSERT_EQ(a.free_motions.size(), 2u);
   expectInKernel(L, a);
-  EXPECT_EQ(a.name, "prismatic/revolute");
+  EXPECT_EQ(a.name, "cylindrical");
+  EXPECT_EQ(a.paper_name, "prismatic/revolute");
   EXPECT_EQ(a.free_motions[0].description, "translation along y");
   const FreeMotion &turn = a.free_motions[1];
   EXPECT_EQ(turn.kind, FreeMotion::Kind::Rotation);

@@ -87,7 +87,8 @@ TEST(SimulateCylinder, ConvergesBeforeIteration200) {
   const auto summary = readSummary(simulated("cylinder"));
   ASSERT_EQ(log.rows.size(), 630u);
   EXPECT_FALSE(summary["tracking_lost"].get<bool>());
-  EXPECT_EQ(summary["linkage"], "prismatic/revolute");
+  EXPECT_EQ(summary["linkage"], "cylindrical");
+  EXPECT_EQ(summary["linkage_paper"], "prismatic/revolute");
   EXPECT_LT(log.at(199, "err_norm"), 1e-3);
   EXPECT_LT(summary["convergence_iteration"].get<int>(), 200);
   // Exponential decay: the error halves at least every 60 iterations early on.

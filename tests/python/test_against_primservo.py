@@ -84,3 +84,12 @@ def test_run_recovers_the_ground_truth_of_generated_sequences(primservo_exe, tmp
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "tracking:" in res.stdout and "FAIL" not in res.stdout
+
+
+@pytest.mark.parametrize("task_path", TASKS, ids=[p.stem for p in TASKS])
+def test_free_motions_are_phrased_alike(primservo_exe, task_path):
+    """One phrasing of a free motion: the oracle's words are the executable's, on every
+    shipped task (the kernel bases are both aligned to the camera axes where they can be)."""
+    ours = oracle_linkage(task_path)
+    theirs = linkage_json(primservo_exe, task_path)
+    assert theirs["free_motions"] == ours["free_motions"]

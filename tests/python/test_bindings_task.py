@@ -94,7 +94,7 @@ def test_linkage_of_task_is_what_the_executable_prints(task_path, primservo_exe)
 
 
 @pytest.mark.parametrize("kind,args,name", [
-    ("cylinder", ([0, 0, 0], [0, 1, 0], 0.04), "prismatic/revolute"),
+    ("cylinder", ([0, 0, 0], [0, 1, 0], 0.04), "cylindrical"),
     ("sphere", ([0, 0, 0], 0.018), "ball-and-socket"),
     ("line", ([0, 0, 0], [1, 0, 0]), None),
     ("point", ([0.02, -0.01, 0],), None),

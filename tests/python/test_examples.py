@@ -23,7 +23,7 @@ def test_fig2_example_converges_and_draws_the_panels(tmp_path):
 
 def test_linkage_example_names_the_papers_linkages(tmp_path):
     out = run_example("linkage_of_custom_tasks.py", tmp_path)
-    assert "a cylinder: prismatic/revolute (rank 4 of 4 features)" in out
+    assert "a cylinder: cylindrical (rank 4 of 4 features)" in out
     assert "a sphere: ball-and-socket (rank 3 of 3 features)" in out
     assert "a cylinder and a sphere on its axis: revolute" in out
 

@@ -191,7 +191,7 @@ def test_eq17_kernel_and_linkage():
     K17 = np.array([[0, ALPHA], [1, 0], [0, 0], [0, 0], [0, LAM], [0, 0]])
     np.testing.assert_allclose(L @ K17, 0, atol=1e-12)
     assert K.same_subspace(Ker, K17)
-    assert K.classify(Ker)[0] == "prismatic/revolute"
+    assert K.classify(Ker)[0] == "cylindrical"
 
 
 def test_eq18_projectors():

@@ -152,7 +152,7 @@ std::string linkageName(const std::vector<FreeMotion> &translations,
     return any_screw ? "helical" : "revolute";
   }
   if (d == 2 && nt == 1 && !any_screw && parallel(translations[0].direction, rotations[0].direction))
-    return "prismatic/revolute";
+    return "cylindrical";
   if (d == 2 && nt == 2) return "planar translation";
   if (d == 2 && nt == 0 && rotations_meet) return "universal";
   if (d == 3 && nt == 0 && rotations_meet) return "ball-and-socket";
@@ -232,6 +232,7 @@ LinkageAnalysis analyseLinkage(const vpMatrix &L, double relative_threshold) {
     describeRotation(rotation);
   }
   result.name = linkageName(translations, rotations, rotations_meet);
+  if (result.name == "cylindrical") result.paper_name = "prismatic/revolute";
   for (auto *motions : {&translations, &rotations})
     for (auto &m : *motions)
       for (unsigned int i = 0; i < 6; ++i)

@@ -69,23 +69,85 @@ def _common_centre(R, tol=1e-6):
     return p if np.linalg.norm(A @ p - b) < tol * max(1.0, np.linalg.norm(b)) else None
 
 
+def _axis_aligned(Q):
+    """Another orthonormal basis (columns) of span(Q) (3 x m) whose vectors are as near
+    camera axes as can be: the axis with the largest part left in the span, in turn."""
+    P = Q @ Q.T
+    basis = []
+    for _ in range(Q.shape[1]):
+        best, best_norm = None, -1.0
+        for axis in range(3):
+            r = P[:, axis].copy()
+            for b in basis:
+                r -= np.dot(b, r) * b
+            n = np.linalg.norm(r)
+            if n > best_norm + 1e-9 and n > 1e-12:
+                best, best_norm = r / n, n
+        basis.append(best)
+    return basis
+
+
+def _dominant_negative(v):
+    return v[int(np.argmax(np.abs(v)))] < 0
+
+
+def _direction(d):
+    """'x', 'y', 'z' for a camera axis, else '(dx, dy, dz)' — the phrasing of `primservo linkage`."""
+    for i, name in enumerate("xyz"):
+        if abs(d[i]) > 0.9999:
+            return name
+    return "({:.3f}, {:.3f}, {:.3f})".format(*d)
+
+
+def _point(p):
+    return "({:.3f}, {:.3f}, {:.3f}) m".format(*[0.0 if abs(x) < 5e-4 else x for x in p])
+
+
+def free_motions(K, tol=1e-6):
+    """Ker L as (translations: unit directions, rotations: unit twists (v, ω), common centre or
+    None), translations and rotations' ω aligned to camera axes where the kernel allows."""
+    T, R = _decompose(K, tol)
+    translations = [-d if _dominant_negative(d) else d for d in _axis_aligned(T)] if T.shape[1] else []
+    rotations = []
+    if R.shape[1]:
+        W = R[3:, :]
+        Q = _span(W, tol)
+        W_pinv = np.linalg.pinv(W)
+        for w in _axis_aligned(Q):
+            twist = R @ (W_pinv @ w)
+            twist /= np.linalg.norm(twist)
+            rotations.append(-twist if _dominant_negative(twist[3:]) else twist)
+    centre = _common_centre(np.array(rotations).T, tol) if len(rotations) >= 2 else None
+    return translations, rotations, centre
+
+
+def describe(translations, rotations, centre, tol=1e-7):
+    """The free motions in words, as `primservo linkage` says them: "translation along y",
+    "rotation about y through (0.000, 0.000, 1.000) m", "screw about ... through ... m, pitch ... m/rad"."""
+    words = [f"translation along {_direction(d)}" for d in translations]
+    for twist in rotations:
+        v, w = twist[:3], twist[3:]
+        w2 = float(np.dot(w, w))
+        pitch = float(np.dot(w, v)) / w2
+        axis = w / np.sqrt(w2)
+        screw = abs(pitch) > tol
+        p = centre if (centre is not None and not screw) else np.cross(w, v) / w2
+        if screw:
+            words.append(f"screw about {_direction(axis)} through {_point(p)}, pitch {pitch:.4f} m/rad")
+        else:
+            words.append(f"rotation about {_direction(axis)} through {_point(p)}")
+    return words
+
+
 def classify(K, tol=1e-6):
     """(linkage name, list of free-motion descriptions) of a kernel basis K (6 x k)."""
     K = np.atleast_2d(np.asarray(K, dtype=float)).reshape(6, -1)
     k = K.shape[1]
     T, R = _decompose(K, tol)
     t, r = T.shape[1], R.shape[1]
-    free = [f"translation along ({_fmt(T[:, i])})" for i in range(t)]
+    translations, rotations, _ = free_motions(K, tol)
     centre = _common_centre(R, tol)
-    for i in range(r):
-        w = R[3:, i] / np.linalg.norm(R[3:, i])
-        v = R[:3, i] / np.linalg.norm(R[3:, i])
-        pitch = float(np.dot(v, w))
-        if abs(pitch) > tol:
-            free.append(f"screw about ({_fmt(w)}) with pitch {pitch:.4g} m/rad")
-        else:
-            p = np.cross(w, v)  # the axis point nearest the camera: v = p x w
-            free.append(f"rotation about ({_fmt(w)}) through ({_fmt(p)})")
+    free = describe(translations, rotations, centre if r >= 2 else None)
     if k == 0:
         name = "rigid"
     elif k == 1:
@@ -96,7 +158,8 @@ def classify(K, tol=1e-6):
     elif k == 2 and t == 1 and r == 1:
         w = R[3:, 0] / np.linalg.norm(R[3:, 0])
         parallel = abs(abs(np.dot(w, T[:, 0])) - 1.0) < tol
-        name = "prismatic/revolute" if parallel and centre is not None else "prismatic+revolute (skew)"
+        # the usual name of the mechanism; the paper (§4.1) calls it prismatic/revolute
+        name = "cylindrical" if parallel and centre is not None else "prismatic+revolute (skew)"
     elif k == 2 and t == 2:
         name = "planar translation"
     elif k == 2 and r == 2:
@@ -114,16 +177,12 @@ def classify(K, tol=1e-6):
     elif k == 4 and t == 2 and r == 2:
         name = "linear rectilinear"
     elif k == 5:
-        name = "ponctual"
+        name = "point contact"
     elif k == 6:
         name = "free"
     else:
         name = f"{t} translations + {r} rotations"
     return name, free
-
-
-def _fmt(v):
-    return ", ".join(f"{x:+.3f}" for x in v)
 
 
 def analyse(L, rtol=1e-8):

@@ -4,8 +4,8 @@
   Virtual linkage analysis (paper eq. 8, 17, 23): the camera motions that leave
   the features unchanged at s = s_d are Ker L. Their number and their kind
   (translations, rotations about axes through given points, screws) name the
-  linkage, after the theory of mechanisms: rigid, prismatic/revolute,
-  ball-and-socket, ...
+  linkage, after the theory of mechanisms: rigid, cylindrical (the paper's
+  "prismatic/revolute"), ball-and-socket, ...
 */
 
 #include <string>
@@ -30,7 +30,10 @@ struct FreeMotion {
 struct LinkageAnalysis {
   unsigned int rank = 0;                 ///< rank of L
   std::vector<FreeMotion> free_motions;  ///< a basis of Ker L, translations first
-  std::string name;                      ///< "rigid", "prismatic/revolute", ...
+  std::string name;                      ///< "rigid", "cylindrical", "ball-and-socket", ...
+  /// The paper's words for the same linkage where they differ from `name`
+  /// ("prismatic/revolute" for a cylindrical joint, §4.1), else empty.
+  std::string paper_name;
   /// Ker L as a 6 × d matrix, one column per free motion (the paper's layout).
   vpMatrix kernel() const;
 };
