@@ -88,7 +88,7 @@ def test_linkage_of_task_is_what_the_executable_prints(task_path, primservo_exe)
     assert (got.rank, got.name, got.free_motions, got.feature_names) == \
         (cli["rank"], cli["linkage"], cli["free_motions"], cli["feature_names"])
     np.testing.assert_allclose(got.kernel, np.array(cli["kernel"]).reshape(-1, 6).T, atol=1e-12)
-    np.testing.assert_allclose(got.desired_features, cli["desired_features"], atol=1e-12)
+    np.testing.assert_allclose(got.desired_features, cli["desired_features_rad"], atol=1e-12)  # SI in both
     assert got.kernel.shape == (6, 6 - got.rank)
     np.testing.assert_allclose(got.L @ got.kernel, 0, atol=1e-9)  # eq. (8): L T = 0 on Ker L
 
