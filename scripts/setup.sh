@@ -47,10 +47,16 @@ if [ -f pyproject.toml ]; then
   # checkout's files, so the harness would import the old code and run the
   # old executable. Such a venv is made again here; build-python/ (a CMake
   # folder) is configured afresh.
-  if [ -x $VENV/bin/python ] && [ -f $VENV/bin/pip ]; then
-    made_for=$(head -1 $VENV/bin/pip | sed -n 's|^#!\(.*\)/bin/python[0-9.]*$|\1|p')
-    if [ "$(realpath -m "${made_for:-?}")" != "$(realpath -m $VENV)" ]; then
-      echo "setup: $VENV was made for ${made_for:-another path}, not $here/$VENV (a copied or moved checkout): making it again"
+  if [ -x $VENV/bin/python ]; then
+    made_for=""
+    if [ -f $VENV/bin/activate ]; then
+      made_for=$(sed -n "s/^VIRTUAL_ENV=[\"']\{0,1\}\([^\"']*\)[\"']\{0,1\}$/\1/p" $VENV/bin/activate | head -1)
+    fi
+    if [ -z "$made_for" ] && [ -f $VENV/bin/pip ]; then
+      made_for=$(head -1 $VENV/bin/pip | sed -n 's|^#!\(.*\)/bin/python[0-9.]*$|\1|p')
+    fi
+    if [ -n "$made_for" ] && [ "$(realpath -m "$made_for")" != "$(realpath -m $VENV)" ]; then
+      echo "setup: $VENV was made for $made_for, not $here/$VENV (a copied or moved checkout): making it again"
       rm -rf $VENV
     fi
   fi
