@@ -327,13 +327,14 @@ def check(task_path, expect=None, out_dir=None, primservo=None, mode="simulate",
     stderr every tenth of the rows primservo logs."""
     from . import taskfile as tf
     from .progress import watch_rows
-    from .runner import find_primservo, run_primservo
+    from .runner import locate_primservo, run_primservo, say_which_primservo
 
     task = tf.load_task(task_path)
     run_dir = Path(out_dir) if out_dir else Path("out") / "check" / task.name
     rc, err = 0, ""
     if not existing:
-        exe = find_primservo(primservo)
+        exe, origin = locate_primservo(primservo)
+        say_which_primservo("check", exe, origin)
         proc = watch_rows(lambda: run_primservo(exe, mode, task_path, run_dir, images, extra=extra),
                           run_dir / "log.csv", expected_rows(task, mode, images), f"check: {mode}", quiet)
         rc, err = proc.returncode, proc.stderr
