@@ -20,6 +20,7 @@ from .runner import HarnessError, find_primservo
 from .study_results import write_tables
 from .study_runners import run_one
 from .study_spec import SpecError, load_spec
+from .study_timing import breakdown, format_breakdown
 
 
 class Progress:
@@ -129,8 +130,14 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     progress = Progress(n, len(results), quiet)
     interrupted = False
     t0 = time.time()
+    session_rows, cluster_start_s, n_workers = [], 0.0, workers or os.cpu_count() or 1
     if todo:
         client, cluster = _client(workers, scheduler)
+        cluster_start_s = time.time() - t0
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {})) or n_workers
+        except Exception:  # noqa: BLE001 - only the breakdown's denominator
+            pass
         futures = {}
         previous_term = signal.signal(signal.SIGTERM, _terminate_as_interrupt)  # SIGTERM stops as Ctrl-C does
         try:
@@ -153,6 +160,7 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                 res.update(values=d.values, redraws=d.redraws)
                 (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
                 results[d.index] = res
+                session_rows.append(res)
                 progress.add(not res.get("converged"))
         except KeyboardInterrupt:
             interrupted = True
@@ -167,7 +175,11 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                 pass
     elapsed = time.time() - t0
     ordered = [results[d.index] for d in draws if d.index in results]
-    summary = write_tables(ordered, out, spec, requested=n, elapsed_s=elapsed, workers=workers, scheduler=scheduler)
+    timing = breakdown(session_rows, elapsed, n_workers, cluster_start_s) if session_rows else None
+    summary = write_tables(ordered, out, spec, requested=n, elapsed_s=elapsed, workers=workers, scheduler=scheduler,
+                           time_breakdown=timing)
+    if timing and not quiet:
+        print(format_breakdown(timing), file=sys.stderr)
     try:
         from .study_report import write_report
         write_report(out)

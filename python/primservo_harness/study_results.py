@@ -10,9 +10,10 @@ import platform
 from pathlib import Path
 
 from .study_runners import FAILURE_CLASSES
+from .study_timing import TIMING_COLUMNS
 
 OUTCOME_COLUMNS = ["converged", "convergence_iteration", "final_err_norm", "pose_error_mm", "pose_error_deg",
-                   "tracking_lost", "lost_at", "failure_class", "exit_code", "reason", "wall_s"]
+                   "tracking_lost", "lost_at", "failure_class", "exit_code", "reason", "wall_s"] + TIMING_COLUMNS
 Z95 = 1.959963984540054
 
 
@@ -68,8 +69,9 @@ def summarise(rows):
             "failures": {c: m for c, m in failures.items() if m}}
 
 
-def write_tables(rows, out, spec, requested, elapsed_s, workers=None, scheduler=None):
-    """Writes results.csv and summary.json; returns the summary."""
+def write_tables(rows, out, spec, requested, elapsed_s, workers=None, scheduler=None, time_breakdown=None):
+    """Writes results.csv and summary.json; returns the summary. ``time_breakdown``
+    (study_timing.breakdown of this session's runs) is kept as ``time_breakdown``."""
     out = Path(out)
     previous = 0.0
     try:
@@ -93,6 +95,7 @@ def write_tables(rows, out, spec, requested, elapsed_s, workers=None, scheduler=
         "machine": {"host": platform.node(), "cpus": os.cpu_count(), "platform": platform.platform(),
                     "workers": workers, "scheduler": scheduler or "LocalCluster"},
         "report_map": (spec.raw.get("report") or {}).get("map"),
+        "time_breakdown": time_breakdown,
     })
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

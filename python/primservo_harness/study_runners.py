@@ -1,20 +1,24 @@
 """One run of a study, on a Dask worker: write the task, simulate it, read the outcome, classify it.
 
-Runners (spec key ``runner``): ``executable`` runs ``primservo simulate`` (``--geometric`` with
-``mode: geometric``); ``python`` calls the in-process API ``primservo.simulate(task, out=...,
-geometric=...)`` when the ``primservo`` Python module is installed on the worker.
+Runners (spec key ``runner``): ``python`` (the default) calls the in-process API
+``primservo.simulate(task, out=..., geometric=...)`` inside the Dask worker, no process per run (the
+``primservo`` Python module must be installed on the worker); ``executable`` runs ``primservo
+simulate`` (``--geometric`` with ``mode: geometric``). Each outcome carries its wall and CPU time
+and its loop's stage times (study_timing.py).
 """
 from __future__ import annotations
 
 import csv
 import json
 import math
+import resource
 import shutil
 import time
 from pathlib import Path
 
 from . import taskfile as tf
 from .runner import HarnessError, find_primservo, run_primservo
+from .study_timing import stage_seconds
 
 FAILURE_CLASSES = ("too slow", "diverged", "segment", "tracker lost", "false alarm", "initialisation", "error")
 # A loss is a false alarm when the tracked features were still this close to the ground truth (px, deg).
@@ -102,6 +106,10 @@ def _run_python(task_path, run_dir, mode, timeout, exe):
         result = primservo.simulate(task, out=str(run_dir), geometric=(mode == "geometric"))
     except ValueError as exc:  # primservo.ConfigError: bad input, as the executable's exit 2
         return 2, str(exc)
+    except (KeyboardInterrupt, SystemExit):
+        # A Ctrl-C at a terminal reaches the worker too: the loop stopped after its row and wrote
+        # `interrupted: true`, which the engine drops (not a result); the sweep itself stops.
+        return 130, "interrupted"
     except Exception as exc:  # noqa: BLE001 - recorded with the run, never lost
         return 1, f"{type(exc).__name__}: {exc}"
     summ = getattr(result, "summary", {}) or {}
@@ -112,6 +120,13 @@ def _run_python(task_path, run_dir, mode, timeout, exe):
 RUNNERS = {"executable": _run_executable, "python": _run_python}
 
 
+def _cpu_seconds():
+    """CPU time of this thread (the in-process run) plus that of the finished child processes
+    (the executable's); a worker runs one run at a time (one thread), so the difference is the run's."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.thread_time() + children.ru_utime + children.ru_stime
+
+
 def run_one(job):
     """Runs one draw. ``job``: {index, task (dict), run_dir, runner, mode, timeout, exe}. Returns
     the outcome dict (the worker writes only the run folder; the client keeps the results)."""
@@ -119,13 +134,13 @@ def run_one(job):
     run_dir.mkdir(parents=True, exist_ok=True)
     shutil.rmtree(run_dir / "run", ignore_errors=True)  # a run cut short earlier starts afresh
     task_path = tf.write_task(job["task"], run_dir / "task.yaml")
-    t0 = time.time()
+    t0, cpu0 = time.time(), _cpu_seconds()
     try:
-        code, message = RUNNERS[job.get("runner", "executable")](task_path, run_dir / "run", job.get("mode", "rendered"),
+        code, message = RUNNERS[job.get("runner", "python")](task_path, run_dir / "run", job.get("mode", "rendered"),
                                                                job.get("timeout"), job.get("exe"))
     except HarnessError as exc:
         code, message = None, str(exc)
-    wall = time.time() - t0
+    wall, cpu = time.time() - t0, _cpu_seconds() - cpu0
     summary = None
     sp = run_dir / "run" / "summary.json"
     if sp.exists():
@@ -149,5 +164,7 @@ def run_one(job):
         "exit_code": code,
         "reason": (s.get("reason") or ("" if code == 0 else message) or "")[:200],
         "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
+        **stage_seconds(summary),
         "interrupted": bool(s.get("interrupted")),
     }

@@ -6,8 +6,8 @@ A spec (YAML)::
     runs: 1000                 # draws (with a grid: draws per grid cell)
     seed: 12                   # draw i uses its own generator seeded (seed, i): --runs N keeps the first N
     iterations: 250            # optional control.iterations of every run
-    runner: executable         # or python (the in-process API, `import primservo`)
-    mode: rendered             # or geometric (features from the geometry, no rendering)
+    runner: python             # the in-process API (`import primservo`, the default), or executable
+    mode: rendered             # or geometric (features from the geometry, no rendering, no tracking)
     timeout: 600               # s per run
     set: {secondary: []}       # fixed overrides, any dotted task key
     start:                     # camera start pose relative to the desired one
@@ -77,7 +77,7 @@ class StudySpec:
     base: tf.Task
     runs: int
     seed: int
-    runner: str = "executable"
+    runner: str = "python"
     mode: str = "rendered"
     timeout: float = 600.0
     grid_cells: list = field(default_factory=lambda: [{}])
@@ -167,7 +167,7 @@ def load_spec(path):
     if "iterations" in raw and (isinstance(raw["iterations"], bool) or not isinstance(raw["iterations"], int)
                                 or raw["iterations"] < 1):
         _fail(path, "iterations", f"expected a whole number >= 1, got {raw['iterations']!r}")
-    runner = raw.get("runner", "executable")
+    runner = raw.get("runner", "python")
     if runner not in ("executable", "python"):
         _fail(path, "runner", f"expected executable or python, got {runner!r}")
     mode = raw.get("mode", "rendered")

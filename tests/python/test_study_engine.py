@@ -54,6 +54,14 @@ def test_local_cluster_of_two_workers_writes_the_tables_and_resumes(tmp_path, pr
     assert sum(summary["failures"].values()) == 4 - summary["converged"]
     assert summary["rate_ci95"][0] <= summary["rate"] <= summary["rate_ci95"][1]
     assert (out / "report.html").exists()
+    # in process by default (no process per run), with where the time went
+    assert summary["runner"] == "python"
+    for r in table:
+        assert float(r["cpu_s"]) > 0 and float(r["render_s"]) > 0 and float(r["track_s"]) > 0
+        assert float(r["render_s"]) + float(r["track_s"]) <= float(r["wall_s"])
+    timing = summary["time_breakdown"]
+    assert timing["runs"] == 4 and timing["workers"] == 2
+    assert sum(timing["parts_s"].values()) == pytest.approx(timing["worker_s"], rel=1e-3)
     # resume: nothing re-run, two more draws run alone
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/result.json")}
     summary, _ = run_study(small_spec(tmp_path, runs=6), out, workers=2, exe=primservo_exe, quiet=True)

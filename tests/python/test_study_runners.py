@@ -63,6 +63,11 @@ def test_python_runner_uses_the_in_process_api(tmp_path, monkeypatch):
     assert calls == [{"out": str(tmp_path / "runs" / "00007" / "run"), "geometric": True, "seed": 99}]
     assert res["converged"] and res["convergence_iteration"] == 12 and res["failure_class"] == ""
     assert res["pose_error_mm"] == 0.4 and res["exit_code"] == 0 and res["run"] == 7
+    assert res["cpu_s"] >= 0 and res["render_s"] == 0.0          # the stand-in's summary has no timing_us
+    del task["render"]["noise_sigma"]
+    res = run_one({k: v for k, v in job(tmp_path, task).items() if k != "runner"})   # in process by default
+    assert len(calls) == 2 and res["converged"]
+    task["render"]["noise_sigma"] = 1
     task["render"]["noise_sigma"] = 60                                    # lost at 3, tracker far from the truth
     res = run_one(job(tmp_path, task))
     assert res["tracking_lost"] and res["exit_code"] == 3 and res["failure_class"] == "tracker lost"
