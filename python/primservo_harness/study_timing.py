@@ -1,12 +1,17 @@
-"""Where a study's time goes: per run, the loop's stages (render, track, control, log: the run's
-``summary.json`` ``timing_us`` median × iterations), the rest of the run (set-up, the first frame's
-tracker start, files) and its CPU time; per study, the Dask overhead (worker-seconds the cluster
-had that no run used: start-up, scheduling, the tail) and the waiting for a CPU that a shared
-machine causes (a run's wall time above its CPU time)."""
+"""Where a study's time goes. Per run: the loop's stages (render, track, control, log: the run's
+``summary.json`` ``timing_us`` median × iterations, close to their CPU time since a median skips the
+iterations another process interrupted), the run's CPU time and its wall time. Per study, every
+worker-second (elapsed × workers) is put in one part: the stages, the rest of the runs' CPU time
+(set-up, the first frame's tracker start, files, Python), the waiting for a CPU that other work on
+a shared machine causes (a run's wall time above its CPU time), and Dask (cluster start,
+scheduling, the idle tail: worker-seconds no run used)."""
 from __future__ import annotations
 
 STAGES = ("render", "track", "control", "log")
 TIMING_COLUMNS = ["cpu_s"] + [f"{s}_s" for s in STAGES]
+REST = "rest of the runs' CPU (set-up, first frame, files)"
+WAITING = "waiting for a CPU (other work on the machine)"
+DASK = "Dask (cluster start, scheduling, idle tail)"
 
 
 def stage_seconds(summary):
@@ -32,12 +37,12 @@ def breakdown(rows, elapsed_s, workers, cluster_start_s=0.0):
     workers = max(int(workers or 1), 1)
     worker_s = max(elapsed_s * workers, 1e-9)
     wall = _total(rows, "wall_s")
-    stages = {s: _total(rows, f"{s}_s") for s in STAGES}
-    in_loop = sum(stages.values())
     cpu = _total(rows, "cpu_s")
-    parts = dict(stages)
-    parts["rest of the run (set-up, first frame, files)"] = max(wall - in_loop, 0.0)
-    parts["Dask (cluster start, scheduling, idle tail)"] = max(worker_s - wall, 0.0)
+    parts = {s: _total(rows, f"{s}_s") for s in STAGES}
+    in_loop = sum(parts.values())
+    parts[REST] = max(cpu - in_loop, 0.0)
+    parts[WAITING] = max(wall - max(cpu, in_loop), 0.0)
+    parts[DASK] = max(worker_s - wall, 0.0)
     return {
         "runs": len(rows),
         "workers": workers,
@@ -61,7 +66,7 @@ def format_breakdown(b):
     lines = [f"time: {b['runs']} runs in {b['elapsed_s']:.0f} s on {b['workers']} workers "
              f"({b['worker_s']:.0f} worker-s; cluster start {b['cluster_start_s']:.1f} s)"]
     for k, v in b["parts_s"].items():
-        lines.append(f"  {k:<46} {v:9.1f} s  {100 * b['shares'][k]:5.1f} %")
+        lines.append(f"  {k:<52} {v:9.1f} s  {100 * b['shares'][k]:5.1f} %")
     if b["cpu_per_wall"] is not None:
         lines.append(f"  runs' CPU time {b['run_cpu_s']:.0f} s = {100 * b['cpu_per_wall']:.0f} % of their wall time "
                      f"({b['per_run_cpu_s']:.2f} s a run; on {b['workers']} idle cores about "

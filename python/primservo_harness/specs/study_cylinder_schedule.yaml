@@ -1,9 +1,12 @@
 # The paper's cylinder task with its secondary schedule (+5 cm/s on [200, 380), -5 cm/s on
 # [420, 630) along x): the vision phase and each segment judged apart (summary.json "phases").
 # The same start, calibration and noise distributions as study_cylinder.yaml; 1000 draws.
-# With the ∂ê1/∂t estimate of eq. 13 on (control.target_motion): under a calibration error
-# g = (1 + focal error)/(1 + radius error) the segments otherwise leak ≈ 0.07 |log g| into the
-# image error, above the paper's 2e-3 as soon as |log g| > 0.03 (README, "The leak").
+# With the ∂ê1/∂t estimate of eq. 13 on (control.target_motion): when the depth in L is not the
+# true distance the paper's free motion is not free in the world and the segments otherwise leak
+# into the image error, above the paper's 2e-3 (README, "The leak"). Gains α = 0.8, β = 0.5
+# (β ≈ α²/(2 − α)): with the first shipped 0.5, 0.1 the estimate learnt the drift too slowly and
+# the error peaked above 2e-3 3-10 iterations into a segment in 24 % of the draws (README,
+# "Studies: what the shipped ones say").
 task: ../../../data/tasks/cylinder.yaml
 runs: 1000
 seed: 2027
@@ -19,7 +22,7 @@ calibration:
   principal_point: {normal: [0, 5]}
   radius: {normal: [0, 0.05]}
   depth: {loguniform: [0.75, 1.33]}
-set: {control.target_motion: {alpha: 0.5, beta: 0.1, gamma: 0.0}}
+set: {control.target_motion: {alpha: 0.8, beta: 0.5, gamma: 0.0}}
 parameters:
   render.noise_sigma: {uniform: [0, 4]}
 report: {map: [calibration.focal, calibration.radius]}

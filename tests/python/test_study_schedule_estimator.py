@@ -1,0 +1,44 @@
+"""Why the schedule study's segments failed (README, "Studies: what the shipped ones say"): with
+the depth in L 25 % short, the paper's free motion is not free in the world and the image drifts
+from the segment's first iteration on; the ∂ê1/∂t estimate (eq. 13) cancels the drift, but with
+the α-β gains the spec first shipped (0.5, 0.1) only after the error has peaked above the
+segments' 2e-3. The gains study_cylinder_schedule.yaml now sets hold it well below. The mean
+speed over the segment stays 2.7 % high whatever the gains (the start's transient).
+Geometric mode (no rendering: the control law alone), a few hundredths of a second a run."""
+import copy
+
+import primservo
+import pytest
+import yaml
+
+from helpers import SPECS
+
+SPEC = yaml.safe_load((SPECS / "study_cylinder_schedule.yaml").read_text())
+TASK = yaml.safe_load((SPECS.parents[2] / "data" / "tasks" / "cylinder.yaml").read_text())
+
+
+def segment_peak(target_motion, depth_factor):
+    task = copy.deepcopy(TASK)
+    task["pose"]["initial"] = task["pose"]["desired"]       # the vision phase already done
+    task["desired_depth"] = depth_factor * 1.0               # the cylinder's axis is 1 m ahead
+    task["secondary"] = [{"axis": "vx", "velocity": 0.05, "from": 10, "to": 160}]
+    task["control"]["iterations"] = 160
+    task["control"]["target_motion"] = target_motion
+    task["render"] = {"seed": 3, "feature_noise": 1e-4}
+    result = primservo.simulate(task, geometric=True)
+    vision, segment = result.summary["phases"]
+    assert vision["met"] and segment["phase"] == "segment 0"
+    return segment
+
+
+def test_shipped_gains_hold_the_segment_start_below_the_threshold():
+    shipped = SPEC["set"]["control.target_motion"]
+    first = {"alpha": 0.5, "beta": 0.1, "gamma": 0.0}
+    slow, fast = segment_peak(first, 0.75), segment_peak(shipped, 0.75)
+    assert slow["max_error_ratio"] > 1.0 > 0.8 > fast["max_error_ratio"]      # |e_i| against 2e-3
+    assert fast["steady_err_norm"] < 3e-4 and slow["steady_err_norm"] < 3e-4  # both cancel the drift (noise 1e-4)
+    # What is left, whatever the gains: the segment's mean speed 2.7 % high (its start), over the 2 %
+    assert fast["speed_ratio"] > 1.02 and abs(fast["speed_ratio"] - slow["speed_ratio"]) < 0.002
+    exact = segment_peak(shipped, 1.0)                                        # no depth error: no drift
+    assert exact["max_error_ratio"] < 0.5 * fast["max_error_ratio"]
+    assert exact["speed_ratio"] == pytest.approx(1.0, abs=0.01)
