@@ -64,6 +64,14 @@ struct VisibleArc {
 };
 
 VisibleArc visibleArc(const PixelEllipse &e, unsigned width, unsigned height) {
+  // The ellipse's bounding box, u ± 2 sqrt(n20), v ± 2 sqrt(n02) (the extents
+  // of (p − c)ᵀ Σ⁻¹ (p − c) = 4), inside the margin: all of it is in view, and
+  // the contour needs no sampling (the usual frame). A hair of slack keeps
+  // the test on the safe side of the samples' rounding.
+  const double half_u = 2 * std::sqrt(std::max(0.0, e.n20)) + 1e-6, half_v = 2 * std::sqrt(std::max(0.0, e.n02)) + 1e-6;
+  if (e.u - half_u >= kBorderMargin && e.v - half_v >= kBorderMargin && e.u + half_u <= width - 1 - kBorderMargin &&
+      e.v + half_v <= height - 1 - kBorderMargin)
+    return VisibleArc{};
   std::vector<bool> inside(kArcSamples);
   int count = 0;
   for (int i = 0; i < kArcSamples; ++i) {
@@ -236,8 +244,11 @@ class EllipseTracker : public PrimitiveTracker {
     residual_ = 0;
     const double det = n[0] * n[2] - n[1] * n[1];
     if (!(det > 0)) throw TrackingLost("ellipse: degenerate (its moments are not those of an ellipse)");
-    std::vector<vpImagePoint> edges;
-    for (const auto &site : goodSites(ellipse_->getMeList())) {
+    auto &edges = edges_;  // kept from frame to frame: no allocation once warm
+    edges.clear();
+    for (const auto &me_site : ellipse_->getMeList()) {
+      if (me_site.getState() != vpMeSite::NO_SUPPRESSION) continue;
+      const vpImagePoint site(me_site.get_ifloat(), me_site.get_jfloat());
       // Normal of the conic (p − c)ᵀ Σ⁻¹ (p − c) = 4 at p: Σ⁻¹ (p − c).
       const double du = site.get_u() - c.get_u(), dv = site.get_v() - c.get_v();
       double nu = (n[2] * du - n[1] * dv) / det, nv = (-n[1] * du + n[0] * dv) / det;
@@ -247,9 +258,10 @@ class EllipseTracker : public PrimitiveTracker {
     }
     const auto fitted = fitEllipse(edges, cam_);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
-    std::vector<double> distances;
+    auto &distances = distances_;
+    distances.clear();
     for (const auto &p : edges) distances.push_back(pixelDistance(result, p));
-    residual_ = median(distances);
+    residual_ = medianInPlace(distances);
     if (!fitted) return false;
     measurement_.ellipse = *fitted;
     const double centre_gap = cam_.get_px() * std::hypot(fitted->xc - tracked.xc, fitted->yc - tracked.yc);
@@ -266,6 +278,8 @@ class EllipseTracker : public PrimitiveTracker {
   bool whole_ = true;  ///< the moving edges sample the whole contour (else an arc)
   double residual_ = 0;
   unsigned restarts_ = 0;
+  std::vector<vpImagePoint> edges_;  ///< measure()'s working buffers
+  std::vector<double> distances_;
 };
 
 }  // namespace

@@ -85,11 +85,14 @@ class LinesTracker : public PrimitiveTracker {
       } attempts[] = {{&predicted, guide.range},
                       {&before.lines[k], std::max(guide.range, static_cast<unsigned>(settings_.range) * 2)},
                       {&predicted, guide.retry_range}};
+      // The first search runs on the line itself; a later one starts again
+      // from the line as it was (one copy a frame: the first search mostly holds).
       const vpMeLine snapshot(*lines_[k]);
       std::string failure;
-      bool held = false;
+      bool held = false, first = true;
       for (const auto &attempt : attempts) {
-        lines_[k] = std::make_unique<vpMeLine>(snapshot);
+        if (!first) lines_[k] = std::make_unique<vpMeLine>(snapshot);
+        first = false;
         try {
           RangeFor range(me_, attempt.range);
           if (lineGap(before.lines[k], *attempt.target, segment) > kReplacePx)
@@ -195,13 +198,17 @@ class LinesTracker : public PrimitiveTracker {
     nv /= norm;
     // Sites much weaker than the line's typical edge are on something else
     // (texture past the end of a limb): they go before the fit.
-    std::vector<double> strengths;
-    for (const auto &site : lines_[k]->getMeList())
-      if (site.getState() == vpMeSite::NO_SUPPRESSION) strengths.push_back(std::fabs(site.convlt));
-    const double weak = kWeakSiteFraction * median(strengths);
-    std::vector<vpImagePoint> edges;
-    std::vector<vpMeSite *> sources;
-    for (auto &site : lines_[k]->getMeList()) {
+    // (Buffers kept from line to line and frame to frame: no allocation once warm.)
+    auto &sites = lines_[k]->getMeList();
+    strengths_.clear();
+    for (const auto &site : sites)
+      if (site.getState() == vpMeSite::NO_SUPPRESSION) strengths_.push_back(std::fabs(site.convlt));
+    const double weak = kWeakSiteFraction * medianInPlace(strengths_);
+    auto &edges = edges_;
+    auto &sources = sources_;
+    edges.clear();
+    sources.clear();
+    for (auto &site : sites) {
       if (site.getState() != vpMeSite::NO_SUPPRESSION) continue;
       if (std::fabs(site.convlt) < weak) {
         site.setState(vpMeSite::M_ESTIMATOR);
@@ -214,9 +221,11 @@ class LinesTracker : public PrimitiveTracker {
     }
     const auto fitted = fitLine(edges, cam_, tracked);
     const ImageLine result = fitted ? *fitted : tracked;
-    std::vector<double> distances;
+    auto &distances = distances_;
+    distances.clear();
     for (const auto &p : edges) distances.push_back(pixelDistance(cam_, result, p));
-    residuals_[k] = median(distances);
+    sorted_.assign(distances.begin(), distances.end());
+    residuals_[k] = medianInPlace(sorted_);
     measurement_.lines[k] = result;
     // Sites far off the fit (texture past the end of the edge, another edge)
     // are dropped from ViSP's line: its extent then follows the edge itself.
@@ -238,6 +247,10 @@ class LinesTracker : public PrimitiveTracker {
   ImageMeasurement measurement_;
   std::vector<std::unique_ptr<vpMeLine>> lines_;
   std::vector<double> visible_px_, residuals_;
+  // measureLine's working buffers.
+  std::vector<double> strengths_, distances_, sorted_;
+  std::vector<vpImagePoint> edges_;
+  std::vector<vpMeSite *> sources_;
 };
 
 }  // namespace

@@ -19,6 +19,14 @@ double bilinear(const vpImage<unsigned char> &I, double u, double v) {
   return (1 - a) * (1 - b) * I[i][j] + a * (1 - b) * I[i][j + 1] + (1 - a) * b * I[i + 1][j] + a * b * I[i + 1][j + 1];
 }
 
+/// bilinear() for a point known to have its four pixels in the image (u, v ≥ 0).
+inline double bilinearInside(const vpImage<unsigned char> &I, double u, double v) {
+  const int j = static_cast<int>(u), i = static_cast<int>(v);
+  const double a = u - j, b = v - i;
+  const unsigned char *row = I[i], *next = I[i + 1];
+  return (1 - a) * (1 - b) * row[j] + a * (1 - b) * row[j + 1] + (1 - a) * b * next[j] + a * b * next[j + 1];
+}
+
 // Levels on each side of an edge are fitted on samples kLevelNear … kLevelFar pixels away.
 constexpr int kLevelNear = 2, kLevelFar = 4;
 
@@ -36,8 +44,15 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
   const int M = reach + kLevelFar + 1, n = 2 * M + 1;
   double samples[64];
   if (n > 64) return std::nullopt;
+  const double u0 = site.get_u(), v0 = site.get_v();
+  // The samples lie on a segment: when both of its ends are inside, all are,
+  // and no sample needs its own bounds check (the common case, and the cost).
+  const double reach_u = M * std::fabs(nu), reach_v = M * std::fabs(nv);
+  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1 &&
+                      v0 + reach_v < I.getHeight() - 1;
   for (int k = 0; k < n; ++k) {
-    samples[k] = bilinear(I, site.get_u() + (k - M) * nu, site.get_v() + (k - M) * nv);
+    const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
+    samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v);
     if (std::isnan(samples[k])) return std::nullopt;
   }
   // The strongest central difference within ±reach: the edge's pixel.

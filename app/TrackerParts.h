@@ -1,7 +1,6 @@
 #pragma once
 // What the line and the ellipse trackers share: ViSP's vpMe settings, the
-// good sites of a tracker, the drawing of sites, and the limits that judge a
-// fit. Internal to the trackers.
+// drawing of sites, and the limits that judge a fit. Internal to the trackers.
 
 #include <list>
 #include <memory>
@@ -30,10 +29,11 @@ constexpr double kMinVisibleLinePx = 20;  ///< a shorter visible line is out of 
 
 void configureMe(vpMe &me, const TrackerSpec &s, double sample_step);
 inline std::string what(const vpException &e) { return e.getStringMessage(); }
-std::vector<vpImagePoint> goodSites(const std::list<vpMeSite> &sites);
 void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites);
 /// Median of the values (0 for none): the typical fit residual, robust to a few stray sites.
 double median(std::vector<double> values);
+/// median() without the copy: reorders `values`.
+double medianInPlace(std::vector<double> &values);
 
 /// The vpMe range for one search, restored when the search is over.
 class RangeFor {

@@ -75,13 +75,6 @@ void configureMe(vpMe &me, const TrackerSpec &s, double sample_step) {
   me.setMaskNumber(180);
 }
 
-std::vector<vpImagePoint> goodSites(const std::list<vpMeSite> &sites) {
-  std::vector<vpImagePoint> points;
-  for (const auto &site : sites)
-    if (site.getState() == vpMeSite::NO_SUPPRESSION) points.emplace_back(site.get_ifloat(), site.get_jfloat());
-  return points;
-}
-
 void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   for (const auto &site : sites) {
     const vpColor color = site.getState() == vpMeSite::NO_SUPPRESSION ? vpColor::green : vpColor::red;
@@ -89,7 +82,9 @@ void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   }
 }
 
-double median(std::vector<double> values) {
+double median(std::vector<double> values) { return medianInPlace(values); }
+
+double medianInPlace(std::vector<double> &values) {
   if (values.empty()) return 0.0;
   const auto mid = values.begin() + values.size() / 2;
   std::nth_element(values.begin(), mid, values.end());

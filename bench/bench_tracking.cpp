@@ -14,6 +14,10 @@
 #include <sstream>
 #include <string>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 #include <visp3/core/vpMath.h>
 #include <visp3/io/vpImageIo.h>
 #include <visp3/me/vpMeEllipse.h>
@@ -141,6 +145,37 @@ struct Errors {
   }
 };
 
+volatile unsigned g_sink;  // keeps the reads below
+
+/// Reads every pixel: the frame is then in the cache, as in the loop where
+/// it was just rendered.
+void warmUp(const vpImage<unsigned char> &I) {
+  unsigned sum = 0;
+  for (unsigned i = 0; i < I.getSize(); ++i) sum += I.bitmap[i];
+  g_sink = sum;
+}
+
+/// Flushes the frame's cache lines: it then comes from memory, while the
+/// trackers' own code and data stay where they are (warmUp first, so that
+/// both trackers meet the same state whatever the previous one did).
+void flushFrame(const vpImage<unsigned char> &I) {
+  warmUp(I);
+#if defined(__x86_64__) || defined(__i386__)
+  for (unsigned i = 0; i < I.getSize(); i += 64) _mm_clflush(I.bitmap + i);
+  _mm_mfence();
+#endif
+}
+
+/// One run of both trackers over the frames, interleaved frame by frame,
+/// each timed track preceded by `prepare` (the same cache state for both:
+/// without it the one that runs second finds the frame in the cache).
+struct Pass {
+  std::vector<double> t_ours, t_bare;
+  Errors e_ours, e_bare;
+  size_t tracked = 0;
+  unsigned restarts = 0;
+};
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -165,40 +200,47 @@ int main(int argc, char **argv) {
   for (size_t k = 0; k < gt.size(); ++k) frames.push_back(image(k));
 
   const TrackerSeed seed = seedFromGeometry(primitive, poseOf(gt[0]), cam, task.camera.width, task.camera.height);
-  auto ours = makeTracker(primitive, task.tracker, cam);
-  BareVisp bare(task.tracker, cam, is_sphere);
-  ours->init(frames[0], seed);
-  bare.init(frames[0], seed);
-  auto block_ours = makeFeatureBlock(primitive), block_bare = makeFeatureBlock(primitive);
-  block_ours->setDesiredFromPose(*task.cdMo);
-  block_bare->setDesiredFromPose(*task.cdMo);
-  const auto base_names = block_ours->names();
-
-  // No motion filter: the tracker alone, searching where the primitive was (as bare ViSP does).
-  TrackGuide guide;
-  guide.range = unsigned(task.tracker.range);
-  std::vector<double> t_ours, t_bare;
-  Errors e_ours, e_bare;
-  size_t tracked = 0;
-  for (size_t k = 1; k < frames.size(); ++k) {  // interleaved, frame by frame
-    double t0 = cpuMicroseconds();
-    try {
-      ours->track(frames[k], guide);
-    } catch (const TrackingLost &lost) {
-      std::fprintf(stderr, "bench_tracking: primservo lost the %s at frame %zu: %s\n", is_sphere ? "sphere" : "cylinder", k,
-                   lost.what());
-      break;
+  auto run = [&](void (*prepare)(const vpImage<unsigned char> &)) {
+    Pass pass;
+    auto ours = makeTracker(primitive, task.tracker, cam);
+    BareVisp bare(task.tracker, cam, is_sphere);
+    ours->init(frames[0], seed);
+    bare.init(frames[0], seed);
+    auto block_ours = makeFeatureBlock(primitive), block_bare = makeFeatureBlock(primitive);
+    block_ours->setDesiredFromPose(*task.cdMo);
+    block_bare->setDesiredFromPose(*task.cdMo);
+    const auto base_names = block_ours->names();
+    // No motion filter: the tracker alone, searching where the primitive was (as bare ViSP does).
+    TrackGuide guide;
+    guide.range = unsigned(task.tracker.range);
+    for (size_t k = 1; k < frames.size(); ++k) {
+      prepare(frames[k]);
+      double t0 = cpuMicroseconds();
+      try {
+        ours->track(frames[k], guide);
+      } catch (const TrackingLost &lost) {
+        std::fprintf(stderr, "bench_tracking: primservo lost the %s at frame %zu: %s\n", is_sphere ? "sphere" : "cylinder",
+                     k, lost.what());
+        break;
+      }
+      pass.t_ours.push_back(cpuMicroseconds() - t0);
+      prepare(frames[k]);
+      t0 = cpuMicroseconds();
+      bare.track(frames[k]);
+      pass.t_bare.push_back(cpuMicroseconds() - t0);
+      block_ours->setCurrentFromImage(ours->measurement());
+      block_bare->setCurrentFromImage(bare.measurement());
+      pass.e_ours.add(base_names, block_ours->current(), gt[k], cam.get_px());
+      pass.e_bare.add(base_names, block_bare->current(), gt[k], cam.get_px());
+      ++pass.tracked;
     }
-    t_ours.push_back(cpuMicroseconds() - t0);
-    t0 = cpuMicroseconds();
-    bare.track(frames[k]);
-    t_bare.push_back(cpuMicroseconds() - t0);
-    block_ours->setCurrentFromImage(ours->measurement());
-    block_bare->setCurrentFromImage(bare.measurement());
-    e_ours.add(base_names, block_ours->current(), gt[k], cam.get_px());
-    e_bare.add(base_names, block_bare->current(), gt[k], cam.get_px());
-    ++tracked;
-  }
+    pass.restarts = ours->restarts();
+    return pass;
+  };
+  // The frame in the cache (the loop's case: it was just rendered), then from memory.
+  const Pass warm = run(warmUp);
+  const Pass cold = run(flushFrame);
+
   const char *a_name = is_sphere ? "centre_px" : "rho_px";
   const char *b_name = is_sphere ? "mu_rel" : "theta_deg";
   auto stats = [&](const char *who, const std::vector<double> &t, const Errors &e) {
@@ -207,10 +249,12 @@ int main(int argc, char **argv) {
                 b_name, median(e.b), b_name, e.b.empty() ? 0.0 : *std::max_element(e.b.begin(), e.b.end()));
   };
   std::printf("{\"primitive\": \"%s\", \"frames\": %zu, \"tracked\": %zu, ", is_sphere ? "sphere" : "cylinder", frames.size(),
-              tracked);
-  stats("primservo", t_ours, e_ours);
+              warm.tracked);
+  stats("primservo", warm.t_ours, warm.e_ours);
   std::printf(", ");
-  stats("visp", t_bare, e_bare);
-  std::printf(", \"ratio\": %.3f, \"primservo_restarts\": %u}\n", median(t_ours) / median(t_bare), ours->restarts());
+  stats("visp", warm.t_bare, warm.e_bare);
+  std::printf(", \"ratio\": %.3f, \"primservo_restarts\": %u", median(warm.t_ours) / median(warm.t_bare), warm.restarts);
+  std::printf(", \"cold\": {\"tracked\": %zu, \"primservo_us\": %.1f, \"visp_us\": %.1f, \"ratio\": %.3f}}\n", cold.tracked,
+              median(cold.t_ours), median(cold.t_bare), median(cold.t_ours) / median(cold.t_bare));
   return 0;
 }
