@@ -1,39 +1,19 @@
 #pragma once
 // The subcommands as functions over parsed options; the tests call these
-// directly, the command line (Cli.cpp) only parses into them.
+// directly, the command line (Cli.cpp) only parses into them. simulate and
+// run are the loop library's (app/loop/Runs.h) with the terminal's messages.
 
 #include <optional>
 #include <ostream>
 #include <string>
+
+#include "RunOptions.h"  // SimulateOptions, RunOptions
 
 namespace primservo {
 
 struct LinkageOptions {
   std::string task_path;
   bool json = false;
-};
-
-struct SimulateOptions {
-  std::string task_path;
-  std::string out_dir;
-  int save_frames = 0;  ///< every Nth frame as PNG with the tracked primitives (0: none)
-  std::string video;    ///< optional annotated video output
-  bool quiet = false;
-  std::optional<int> iterations;  ///< overrides control.iterations
-  bool force = false;             ///< replace a run already in out_dir (OutputFolder.h)
-  bool geometric = false;  ///< features from the geometry (+ render.feature_noise): no rendering, no tracking
-};
-
-struct RunOptions {
-  std::string task_path;
-  std::string images;  ///< printf-style pattern (image.%04d.png) or a video file
-  std::string out_dir;
-  int first = -1, last = -1, step = 1;  ///< frame indices (-1: all)
-  int save_frames = 0;
-  std::string video;  ///< optional annotated video output
-  bool quiet = false;
-  bool skip_missing = false;  ///< a missing numbered frame: warn and skip it instead of failing (exit 2)
-  bool force = false;         ///< replace a run already in out_dir (OutputFolder.h)
 };
 
 int runLinkage(const LinkageOptions &options);

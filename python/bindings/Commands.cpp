@@ -1,5 +1,6 @@
-// The loops, in process: the same runSimulate / runRecorded the command line
-// calls (app/Commands.h), quiet, with the GIL released while they run.
+// The loops, in process: the loop library's simulateTask / runOnImages
+// (app/loop/Runs.h) that the command line calls too, with no messages (the
+// base RunMessages says nothing), with the GIL released while they run.
 
 #include <optional>
 #include <stdexcept>
@@ -7,7 +8,7 @@
 #include <pybind11/stl.h>
 
 #include "Bindings.h"
-#include "Commands.h"
+#include "Runs.h"
 #include "StopRequest.h"
 #include "Task.h"
 
@@ -40,7 +41,10 @@ int simulate(const std::string &task_path, const std::string &out_dir, std::opti
   options.force = force;
   options.geometric = geometric;
   options.quiet = true;
-  return asBadInput(task_path, [&] { return runSimulate(options); });
+  return asBadInput(task_path, [&] {
+    RunMessages quiet;
+    return finishRun(simulateTask(options, quiet), options.out_dir, true);
+  });
 }
 
 int run(const std::string &task_path, const std::string &images, const std::string &out_dir, int first, int last,
@@ -57,7 +61,10 @@ int run(const std::string &task_path, const std::string &images, const std::stri
   options.skip_missing = skip_missing;
   options.force = force;
   options.quiet = true;
-  return asBadInput(task_path, [&] { return runRecorded(options); });
+  return asBadInput(task_path, [&] {
+    RunMessages quiet;
+    return finishRun(runOnImages(options, quiet), options.out_dir, true, kRecordedLossDetail);
+  });
 }
 
 }  // namespace

@@ -1,0 +1,242 @@
+#include "RecordedFrames.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/core/vpImageDraw.h>
+
+#include "AutoDetect.h"
+#include "ImageGeometry.h"
+
+namespace primservo {
+namespace {
+
+std::string sceneKey(size_t k) { return "scene[" + std::to_string(k) + "]"; }
+
+const std::optional<ImageInit> &initOf(const Primitive &p) {
+  static const std::optional<ImageInit> none;
+  if (const auto *c = std::get_if<CylinderPrimitive>(&p)) return c->init;
+  if (const auto *s = std::get_if<SpherePrimitive>(&p)) return s->init;
+  if (const auto *l = std::get_if<LinePrimitive>(&p)) return l->init;
+  if (const auto *e = std::get_if<EllipsePrimitive>(&p)) return e->init;
+  if (const auto *q = std::get_if<SquarePrimitive>(&p)) return q->init;
+  return none;
+}
+
+vpImagePoint pixel(const PixelPoint &p) {
+  vpImagePoint ip;
+  ip.set_uv(p[0], p[1]);
+  return ip;
+}
+
+/// The seed given by the task's init points, checked against the image size.
+TrackerSeed seedFromPoints(const Task &task, size_t k, const ImageInit &init, unsigned width, unsigned height) {
+  for (size_t i = 0; i < init.points.size(); ++i) {
+    const auto &p = init.points[i];
+    if (!(p[0] >= 0 && p[1] >= 0 && p[0] <= width - 1.0 && p[1] <= height - 1.0)) {
+      std::ostringstream text;
+      text << "point " << i << " (" << p[0] << ", " << p[1] << ") is outside the " << width << "x" << height
+           << " image";
+      throw ConfigError(task.source, sceneKey(k) + ".init", text.str());
+    }
+  }
+  TrackerSeed seed;
+  const Primitive &p = task.scene[k];
+  if (std::holds_alternative<CylinderPrimitive>(p)) {
+    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
+    seed.lines.push_back({pixel(init.points[2]), pixel(init.points[3])});
+  } else if (std::holds_alternative<LinePrimitive>(p)) {
+    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
+  } else if (std::holds_alternative<SquarePrimitive>(p)) {
+    seed = seedFromCorners({pixel(init.points[0]), pixel(init.points[1]), pixel(init.points[2]), pixel(init.points[3])});
+  } else {
+    for (const auto &q : init.points) seed.ellipse_points.push_back(pixel(q));
+  }
+  return seed;
+}
+
+nlohmann::json pointsRecord(const Primitive &p, const ImageInit &init) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto &q : init.points) points.push_back({q[0], q[1]});
+  return {{"type", primitiveTypeName(p)}, {"mode", "points"}, {"points", points}};
+}
+
+void drawSeed(vpImage<vpRGBa> &I, const TrackerSeed &seed) {
+  for (const auto &line : seed.lines) vpImageDraw::drawLine(I, line[0], line[1], vpColor::yellow, 2);
+  for (const auto &p : seed.ellipse_points) vpImageDraw::drawCross(I, p, 7, vpColor::yellow, 2);
+  if (seed.has_ellipse && seed.ellipse_points.empty())
+    drawEllipse(I, seed.ellipse_center, seed.n20, seed.n11, seed.n02, vpColor::yellow, 2);
+}
+
+/// One event of the run, with both numberings: the file's (frame) and the log row's (iteration).
+nlohmann::json event(long frame, int iteration) { return {{"frame", frame}, {"iteration", iteration}}; }
+
+/// What points detection at the primitive: the task's near points and region
+/// at the start; after a loss the motion filter's prediction and its gate.
+DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, bool after_loss) {
+  DetectionHint hint;
+  hint.cam = task.camera.pinhole();
+  if (const auto &init = initOf(task.scene[p])) {
+    for (const auto &q : init->near) hint.near.push_back(pixel(q));
+    hint.roi = init->roi;
+  }
+  if (after_loss) {
+    hint.predicted = session.predicted(p);
+    // The gate widens with the prediction's uncertainty, which grows every frame
+    // without a measurement, up to twice its width.
+    hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);
+  }
+  return hint;
+}
+
+std::string frameAt(long frame, int iteration) {
+  return "frame " + std::to_string(frame) + " (iteration " + std::to_string(iteration) + "): ";
+}
+
+}  // namespace
+
+RecordedFrames::RecordedFrames(const Task &task, ServoSession &session, ImageSource &images, const RunOptions &options,
+                               FrameWriter &frames, RunMessages &messages)
+    : task_(task), session_(session), images_(images), options_(options), frames_(frames), messages_(messages) {
+  if (task.camera.distorted) undistortion_.emplace(task.camera.cam, task.camera.width, task.camera.height);
+}
+
+bool RecordedFrames::next(vpImage<unsigned char> &I, LogRow &row) {
+  const auto start = Clock::now();
+  if (!images_.next(I)) return false;
+  read_times_.add(microsecondsSince(start));
+  ++frames_read_;
+  if (I.getWidth() != task_.camera.width || I.getHeight() != task_.camera.height)
+    throw ConfigError(images_.frameName(), "",
+                      "the image is " + std::to_string(I.getWidth()) + "x" + std::to_string(I.getHeight()) +
+                          " but the camera of " + task_.source + " is " + std::to_string(task_.camera.width) + "x" +
+                          std::to_string(task_.camera.height));
+  if (undistortion_) undistortion_->apply(I);  // the trackers work in the pinhole model
+  const int k = images_.position();
+  frame_ = images_.frameIndex();
+  row.iteration = k;
+  row.t = k * task_.control.dt;
+  seeds_.clear();
+  predictions_ = predictionsOf(session_);  // where this frame's primitives are expected
+  return true;
+}
+
+void RecordedFrames::measure(const vpImage<unsigned char> &I, const LogRow &row) {
+  const bool redetect = initialised_ && lost_frames_ > 0;
+  if (!initialised_ || redetect)
+    initialise(I, row.iteration, redetect);
+  else
+    session_.track(I);
+}
+
+void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool redetect) {
+  Detector detector(I);
+  for (size_t p = 0; p < task_.scene.size(); ++p) {
+    const auto &init = initOf(task_.scene[p]);
+    nlohmann::json record;
+    std::string description;
+    if (!initialised_ && init && !init->automatic()) {
+      seeds_.push_back(seedFromPoints(task_, p, *init, I.getWidth(), I.getHeight()));
+      record = pointsRecord(task_.scene[p], *init);
+      description = "from the task's init points";
+    } else {
+      try {
+        seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, redetect)));
+      } catch (const DetectionFailed &e) {
+        throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task_.scene[p]) +
+                           (redetect ? ": re-detection failed: " : ": automatic detection failed: ") + e.what());
+      }
+    }
+    record["primitive"] = p;
+    record["iteration"] = k;
+    record["frame"] = frame_;
+    detected_.push_back(record);
+    messages_.note(frameAt(frame_, k) + sceneKey(p) + " " + primitiveTypeName(task_.scene[p]) +
+                   (redetect ? " re-detected: " : " initialised: ") + description);
+  }
+  if (!initialised_) {
+    session_.initTrackers(I, seeds_);
+  } else {
+    for (size_t p = 0; p < seeds_.size(); ++p) session_.reinitTracker(p, I, seeds_[p]);
+    session_.updateFeatures();
+    reinitialised_.push_back(event(frame_, k));
+  }
+  initialised_ = true;
+  lost_frames_ = 0;
+}
+
+void RecordedFrames::annotate(const vpImage<unsigned char> &I, vpImage<vpRGBa> &annotated, const OverlayStatus &status,
+                              bool tracked_primitives) const {
+  vpImageConvert::convert(I, annotated);
+  for (const auto &seed : seeds_) drawSeed(annotated, seed);
+  drawOverlay(annotated, session_, task_.camera.pinhole(), predictions_, status, tracked_primitives);
+}
+
+void RecordedFrames::lost(const TrackingLost &lost, const vpImage<unsigned char> &I, const LogRow &row, RunOutcome &) {
+  // The next frames try to re-detect the primitive where its motion says it
+  // is, within the budget, then stop (exit 3).
+  const int k = row.iteration;
+  first_loss_ = lost_frames_ == 0;
+  nlohmann::json loss = event(frame_, k);
+  loss["reason"] = lost.what();
+  if (first_loss_ || !initialised_) losses_.push_back(loss);
+  session_.applied(k, vpColVector(6, 0.0));
+  session_.coast();
+  if (frames_.wants(k, true)) {
+    vpImage<vpRGBa> annotated;
+    annotate(I, annotated, {frame_, k, NAN, false, std::string("lost: ") + lost.what()}, false);
+    frames_.write(k, annotated, first_loss_, frame_);
+  }
+}
+
+bool RecordedFrames::retry(const TrackingLost &lost, const LogRow &row, RunOutcome &outcome) {
+  const int k = row.iteration;
+  ++lost_frames_;
+  if (!initialised_) messages_.note(frameAt(frame_, k) + lost.what() + "; detecting again in the next frame");
+  if (lost_frames_ > task_.tracker.redetect_frames) {  // the first initialisation too has this budget
+    outcome.lost(k, losses_.back().value("reason", std::string()) + " (not re-detected within " +
+                        std::to_string(task_.tracker.redetect_frames) + " frames)");
+    return false;
+  }
+  if (first_loss_ && initialised_)
+    messages_.note(frameAt(frame_, k) + "tracking lost (" + lost.what() + "); re-detecting near the prediction for up to " +
+                   std::to_string(task_.tracker.redetect_frames) + " frames");
+  return true;
+}
+
+void RecordedFrames::saveFrame(const vpImage<unsigned char> &I, const LogRow &row) {
+  const int k = row.iteration;
+  const bool detection_frame = !seeds_.empty();
+  if (!frames_.wants(k, detection_frame)) return;
+  const bool redetected = !reinitialised_.empty() && reinitialised_.back()["iteration"] == k;
+  vpImage<vpRGBa> annotated;
+  annotate(I, annotated, {frame_, k, row.err_norm, true, detection_frame ? (redetected ? "re-detected" : "initialised") : ""},
+           true);
+  frames_.write(k, annotated, detection_frame, frame_);
+}
+
+void RecordedFrames::end(RunOutcome &outcome) {
+  if (lost_frames_ > 0 && !outcome.stoppedEarly()) {  // the sequence ended before tracking came back
+    const std::string reason = losses_.empty() ? std::string("no frame") : losses_.back().value("reason", std::string());
+    outcome.lost(outcome.iterations_done - 1, reason + " (the sequence ended before re-detection)");
+  }
+  if (!initialised_ && !outcome.stoppedEarly()) outcome.lost(outcome.iterations_done - 1, "never initialised");
+}
+
+void RecordedFrames::summarise(nlohmann::json &j, const LoopTimes &times) const {
+  j["images"] = options_.images;
+  j["frames"] = {{"first", images_.first()}, {"last", images_.last()}, {"step", options_.step}, {"read", frames_read_}};
+  j["losses"] = losses_;
+  j["reinitialised_frames"] = reinitialised_;
+  nlohmann::json missing = nlohmann::json::array();
+  for (long f : images_.skipped()) missing.push_back({{"frame", f}, {"iteration", nullptr}});
+  j["missing_frames"] = missing;
+  j["tracker_restarts"] = session_.trackerRestarts();
+  j["detected"] = detected_;
+  j["timing_us"] = {{"read", read_times_.summary()}, {"track", times.track.summary()},
+                    {"control", times.control.summary()}};
+}
+
+}  // namespace primservo
