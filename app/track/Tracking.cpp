@@ -75,13 +75,6 @@ void configureMe(vpMe &me, const TrackerSpec &s, double sample_step) {
   me.setMaskNumber(180);
 }
 
-std::vector<vpImagePoint> goodSites(const std::list<vpMeSite> &sites) {
-  std::vector<vpImagePoint> points;
-  for (const auto &site : sites)
-    if (site.getState() == vpMeSite::NO_SUPPRESSION) points.emplace_back(site.get_ifloat(), site.get_jfloat());
-  return points;
-}
-
 void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   for (const auto &site : sites) {
     const vpColor color = site.getState() == vpMeSite::NO_SUPPRESSION ? vpColor::green : vpColor::red;
@@ -89,7 +82,9 @@ void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   }
 }
 
-double median(std::vector<double> values) {
+double median(std::vector<double> values) { return medianInPlace(values); }
+
+double medianInPlace(std::vector<double> &values) {
   if (values.empty()) return 0.0;
   const auto mid = values.begin() + values.size() / 2;
   std::nth_element(values.begin(), mid, values.end());
@@ -136,7 +131,12 @@ TrackerSeed seedFromGeometry(const Primitive &primitive, const vpHomogeneousMatr
                                        height, "edge " + std::to_string(k + 1)));
   } else if (const auto *l = std::get_if<LinePrimitive>(&primitive)) {
     if (!l->geometry) throw std::invalid_argument("a line known only in the image needs init points");
-    const double reach = 10.0;
+    // A long segment of the line, both ends in front of the camera (at least half the point's depth).
+    const vpColVector p = transform(cMo, l->point);
+    const vpRotationMatrix R = cMo.getRotationMatrix();
+    const double dz = R[2][0] * l->direction[0] + R[2][1] * l->direction[1] + R[2][2] * l->direction[2];
+    double reach = 10.0;
+    if (p[2] > 0 && std::fabs(dz) > 1e-12) reach = std::min(reach, 0.5 * p[2] / std::fabs(dz));
     const Vec3 a{l->point[0] - reach * l->direction[0], l->point[1] - reach * l->direction[1],
                  l->point[2] - reach * l->direction[2]};
     const Vec3 b{l->point[0] + reach * l->direction[0], l->point[1] + reach * l->direction[1],
