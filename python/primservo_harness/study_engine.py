@@ -151,23 +151,36 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                        "mode": spec.mode, "timeout": spec.timeout, "exe": exe}
                 futures[client.submit(run_one, job, key=f"primservo-run-{spec.fingerprint()}-{d.index}",
                                       pure=False)] = d
-            for fut in as_completed(list(futures)):
+            def keep(fut):
+                """Writes a finished run's result.json (once)."""
                 d = futures[fut]
+                if d.index in results:
+                    return
                 try:
                     res = fut.result()
                 except Exception as exc:  # noqa: BLE001 - a worker-side failure is a result too
                     res = {"run": d.index, "converged": False, "failure_class": "error",
                            "reason": f"{type(exc).__name__}: {exc}"[:200]}
                 if res.get("interrupted"):  # stopped by a Ctrl-C that reached the run: not a result
-                    continue
+                    return
                 res.update(values=d.values, redraws=d.redraws)
                 (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
                 results[d.index] = res
                 session_rows.append(res)
                 progress.add(not res.get("converged"))
+
+            for fut in as_completed(list(futures)):
+                keep(fut)
         except KeyboardInterrupt:
             interrupted = True
             client.cancel([f for f in futures if not f.done()], force=True)
+            # Runs that finished while this process was busy are results too: keep them.
+            for fut in futures:
+                if fut.status == "finished":
+                    try:
+                        keep(fut)
+                    except Exception:  # noqa: BLE001 - a result that cannot be read now is run again on resume
+                        pass
         finally:
             signal.signal(signal.SIGTERM, previous_term)
             try:
