@@ -58,3 +58,14 @@ def test_check_says_which_executable_it_ran(fake_primservo, tmp_path):
                          capture_output=True, text=True)
     lines = [ln for ln in res.stderr.splitlines() if ln.startswith("check: running ")]
     assert lines == [f"check: running {fake_primservo.resolve()} (from --primservo)"], res.stderr
+
+
+def test_sweep_says_which_executable_it_ran(primservo_exe, tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump({"task": str(REPO / "data/tasks/sphere.yaml"), "runs": 1, "seed": 1,
+                                    "iterations": 3, "runner": "executable"}))
+    res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "sweep", str(spec), "--out",
+                          str(tmp_path / "study"), "--workers", "1", "--primservo", str(primservo_exe), "--quiet"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"sweep: running {primservo_exe.resolve()} (from --primservo)\n" in res.stderr

@@ -147,8 +147,9 @@ def test_ctrl_c_stops_cleanly_keeps_results_and_resumes(tmp_path, primservo_exe)
     res = subprocess.run(cmd[:-2] + ["--workers", "2", "--primservo", str(primservo_exe), "--quiet"],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    # which executable ran, one line on stderr even with --quiet (a copied checkout may run another)
-    assert f"sweep: running {primservo_exe.resolve()} (from --primservo)\n" in res.stderr
+    # what ran, one line on stderr even with --quiet (a copied checkout may run another):
+    # runner: python (the default) runs this checkout's module in process
+    assert f"sweep: running primservo in process, module {REPO / 'python' / 'primservo'}\n" in res.stderr
     assert len(rows(out)) == 24
     assert all(p.stat().st_mtime_ns == m for p, m in stamps.items())
 
