@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from .runner import HarnessError, find_primservo
+from .runner import HarnessError, locate_primservo, say_which_primservo
 from .study_results import write_tables
 from .study_runners import run_one
 from .study_spec import SpecError, load_spec
@@ -94,19 +94,21 @@ def _terminate_as_interrupt(signum, frame):
 
 
 def _check_runner(spec, exe):
-    """The runner the spec asks for exists here (else one line naming the key); returns the executable."""
+    """The runner the spec asks for exists here (else one line naming the key); returns
+    (the executable, where it was found), or (None, None) for runner: python."""
     if spec.runner == "python":
         import importlib.util
         if importlib.util.find_spec("primservo") is None:
             raise SpecError(f"{spec.path}: runner: python needs the primservo Python module (pip install .)")
-        return None
-    exe = str(find_primservo(exe))
+        return None, None
+    found, origin = locate_primservo(exe)
+    exe = str(found)
     if spec.mode == "geometric":
         import subprocess
         help_text = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60).stdout
         if "--geometric" not in help_text:
             raise SpecError(f"{spec.path}: mode: geometric needs `primservo simulate --geometric`, which {exe} lacks")
-    return exe
+    return exe, origin
 
 
 def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, exe=None, quiet=False):
@@ -114,7 +116,8 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     spec = load_spec(spec_path)
     out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
     _open_folder(spec, out)
-    exe = _check_runner(spec, exe)
+    exe, origin = _check_runner(spec, exe)
+    say_which_primservo("sweep", exe, origin)
     n = spec.total if runs is None else min(int(runs), spec.total)
     if n < 1:
         raise SpecError(f"--runs: expected >= 1, got {runs}")
@@ -148,23 +151,36 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                        "mode": spec.mode, "timeout": spec.timeout, "exe": exe}
                 futures[client.submit(run_one, job, key=f"primservo-run-{spec.fingerprint()}-{d.index}",
                                       pure=False)] = d
-            for fut in as_completed(list(futures)):
+            def keep(fut):
+                """Writes a finished run's result.json (once)."""
                 d = futures[fut]
+                if d.index in results:
+                    return
                 try:
                     res = fut.result()
                 except Exception as exc:  # noqa: BLE001 - a worker-side failure is a result too
                     res = {"run": d.index, "converged": False, "failure_class": "error",
                            "reason": f"{type(exc).__name__}: {exc}"[:200]}
                 if res.get("interrupted"):  # stopped by a Ctrl-C that reached the run: not a result
-                    continue
+                    return
                 res.update(values=d.values, redraws=d.redraws)
                 (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
                 results[d.index] = res
                 session_rows.append(res)
                 progress.add(not res.get("converged"))
+
+            for fut in as_completed(list(futures)):
+                keep(fut)
         except KeyboardInterrupt:
             interrupted = True
             client.cancel([f for f in futures if not f.done()], force=True)
+            # Runs that finished while this process was busy are results too: keep them.
+            for fut in futures:
+                if fut.status == "finished":
+                    try:
+                        keep(fut)
+                    except Exception:  # noqa: BLE001 - a result that cannot be read now is run again on resume
+                        pass
         finally:
             signal.signal(signal.SIGTERM, previous_term)
             try:
