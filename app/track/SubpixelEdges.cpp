@@ -11,7 +11,11 @@
 namespace primservo {
 namespace {
 
-double bilinear(const vpImage<unsigned char> &I, double u, double v) {
+double bilinear(const vpImage<unsigned char> &I, double u, double v, BeyondBorder beyond) {
+  if (beyond == BeyondBorder::replicate) {
+    u = std::clamp(u, 0.0, I.getWidth() - 1.001);
+    v = std::clamp(v, 0.0, I.getHeight() - 1.001);
+  }
   const int j = static_cast<int>(std::floor(u)), i = static_cast<int>(std::floor(v));
   if (i < 0 || j < 0 || i + 1 >= static_cast<int>(I.getHeight()) || j + 1 >= static_cast<int>(I.getWidth()))
     return NAN;
@@ -38,7 +42,7 @@ double median(std::vector<double> values) {
 }  // namespace
 
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
-                                            double nv, int reach) {
+                                            double nv, int reach, BeyondBorder beyond) {
   // Intensity samples at t = −M … M along the normal (M leaves room for the
   // level fits on both sides of a peak found within ±reach).
   const int M = reach + kLevelFar + 1, n = 2 * M + 1;
@@ -47,12 +51,13 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
   const double u0 = site.get_u(), v0 = site.get_v();
   // The samples lie on a segment: when both of its ends are inside, all are,
   // and no sample needs its own bounds check (the common case, and the cost).
+  // The bound is bilinear()'s replicate clamp: inside it, both modes agree.
   const double reach_u = M * std::fabs(nu), reach_v = M * std::fabs(nv);
-  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1 &&
-                      v0 + reach_v < I.getHeight() - 1;
+  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1.001 &&
+                      v0 + reach_v < I.getHeight() - 1.001;
   for (int k = 0; k < n; ++k) {
     const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
-    samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v);
+    samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v, beyond);
     if (std::isnan(samples[k])) return std::nullopt;
   }
   // The strongest central difference within ±reach: the edge's pixel.
@@ -96,6 +101,7 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
 std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
                                  const ImageLine &reference) {
   std::vector<std::array<double, 2>> xy;
+  xy.reserve(points.size());
   for (const auto &p : points) {
     double x = 0, y = 0;
     vpPixelMeterConversion::convertPoint(cam, p, x, y);
@@ -123,8 +129,11 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
     line.theta = direction + M_PI / 2;
     line.rho = mx * std::cos(line.theta) + my * std::sin(line.theta);
     std::vector<double> residuals, kept;
+    residuals.reserve(xy.size());
+    kept.reserve(xy.size());
+    const double cos_theta = std::cos(line.theta), sin_theta = std::sin(line.theta);
     for (size_t k = 0; k < xy.size(); ++k) {
-      residuals.push_back(std::fabs(xy[k][0] * std::cos(line.theta) + xy[k][1] * std::sin(line.theta) - line.rho));
+      residuals.push_back(std::fabs(xy[k][0] * cos_theta + xy[k][1] * sin_theta - line.rho));
       if (keep[k]) kept.push_back(residuals.back());
     }
     // Drop sites more than 3 robust sigmas (and at least 0.5 px) off the line.
@@ -159,7 +168,11 @@ std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &poi
   for (const auto &p : points) uv.emplace_back(static_cast<float>(p.get_u() - mu), static_cast<float>(p.get_v() - mv));
   cv::RotatedRect fit;
   try {
-    fit = cv::fitEllipseDirect(uv);
+    // Not fitEllipseDirect: in Debian's OpenCV 4.6 it departs from the other
+    // fits on a short arc (0.6 px of centre on ellipse-1's frame 39, where
+    // fitEllipse and fitEllipseAMS agree with each other and with OpenCV 5.1's
+    // three fits to 0.03 px).
+    fit = cv::fitEllipse(uv);
   } catch (const cv::Exception &) {
     return std::nullopt;
   }
