@@ -1,0 +1,109 @@
+// The sub-pixel refinement and the refits of app/track/SubpixelEdges.cpp:
+// the ellipse fit against exact ellipses, and the edge point of a step edge of
+// known sub-pixel position well inside the image (samples taken without
+// bounds checks), along a slanted normal, and near the border (with them).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+#include "SubpixelEdges.h"
+
+namespace primservo {
+namespace {
+
+struct Ellipse {
+  double uc, vc, a, b, phi;  // pixels, semi-axes, major axis angle (rad)
+  vpImagePoint at(double t) const {
+    const double x = a * std::cos(t), y = b * std::sin(t);
+    vpImagePoint p;
+    p.set_uv(uc + std::cos(phi) * x - std::sin(phi) * y, vc + std::sin(phi) * x + std::cos(phi) * y);
+    return p;
+  }
+  // Moments of the filled ellipse: Σ = R diag(a², b²) Rᵀ / 4.
+  double n20() const { return (a * a * std::pow(std::cos(phi), 2) + b * b * std::pow(std::sin(phi), 2)) / 4; }
+  double n11() const { return (a * a - b * b) * std::sin(phi) * std::cos(phi) / 4; }
+  double n02() const { return (a * a * std::pow(std::sin(phi), 2) + b * b * std::pow(std::cos(phi), 2)) / 4; }
+};
+
+// Unit camera: normalised coordinates are pixels, so the fit's output reads in pixels.
+const vpCameraParameters kPixels(1, 1, 0, 0);
+
+std::vector<vpImagePoint> arc(const Ellipse &e, double t1, double t2, int count, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, sigma);
+  std::vector<vpImagePoint> points;
+  for (int k = 0; k < count; ++k) {
+    vpImagePoint p = e.at(t1 + (t2 - t1) * k / (count - 1));
+    p.set_uv(p.get_u() + noise(rng), p.get_v() + noise(rng));
+    points.push_back(p);
+  }
+  return points;
+}
+
+TEST(SubpixelEdges, EllipseFitRecoversAnExactEllipseWholeAndOnAnArc) {
+  const Ellipse e{320.5, 241.25, 80, 45, 0.3};
+  for (const auto &[t1, t2] : {std::pair{0.0, 2 * M_PI * 59 / 60}, std::pair{0.2, 0.2 + 100 * M_PI / 180}}) {
+    const auto fit = fitEllipse(arc(e, t1, t2, 60, 0, 1), kPixels);
+    ASSERT_TRUE(fit);
+    // OpenCV fits in float: exact to its rounding.
+    EXPECT_NEAR(fit->xc, e.uc, 1e-3);
+    EXPECT_NEAR(fit->yc, e.vc, 1e-3);
+    EXPECT_NEAR(fit->n20, e.n20(), 1e-4 * e.n20());
+    EXPECT_NEAR(fit->n11, e.n11(), 1e-4 * e.n20());
+    EXPECT_NEAR(fit->n02, e.n02(), 1e-4 * e.n20());
+  }
+}
+
+TEST(SubpixelEdges, EllipseFitRefusesTooFewPoints) {
+  const Ellipse e{300, 200, 60, 40, 0};
+  EXPECT_FALSE(fitEllipse(arc(e, 0, 1, 5, 0, 1), kPixels));
+  EXPECT_TRUE(fitEllipse(arc(e, 0, 3, 6, 0, 1), kPixels));
+}
+
+/// A vertical step edge at u = edge (area coverage), 60 → 180 grey levels.
+vpImage<unsigned char> stepImage(double edge, unsigned width = 64, unsigned height = 48) {
+  vpImage<unsigned char> I(height, width);
+  for (unsigned i = 0; i < height; ++i)
+    for (unsigned j = 0; j < width; ++j) {
+      const double covered = std::clamp(j + 0.5 - edge, 0.0, 1.0);  // fraction of pixel j right of the edge
+      I[i][j] = static_cast<unsigned char>(std::lround(60 + 120 * covered));
+    }
+  return I;
+}
+
+TEST(SubpixelEdges, EdgePointOfAStepEdgeInsideAndNearTheBorder) {
+  for (const double edge : {20.3, 31.75, 40.5}) {
+    const auto I = stepImage(edge);
+    // Pixel centres are at integer u: the 50 % level is crossed at u = edge.
+    const auto p = refineEdgePoint(I, vpImagePoint(24, std::round(edge)), 1, 0);
+    ASSERT_TRUE(p) << edge;
+    EXPECT_NEAR(p->get_u(), edge, 0.1) << edge;  // a sharp step: linear between two pixels
+    EXPECT_NEAR(p->get_v(), 24, 1e-12) << edge;
+  }
+  // Near the border the profile leaves the image: refused, or found on the replicated border.
+  const auto I = stepImage(4.4);
+  EXPECT_FALSE(refineEdgePoint(I, vpImagePoint(24, 4), 1, 0));
+  const auto replicated = refineEdgePoint(I, vpImagePoint(24, 4), 1, 0, 3, BeyondBorder::replicate);
+  ASSERT_TRUE(replicated);
+  EXPECT_NEAR(replicated->get_u(), 4.4, 0.05);
+}
+
+TEST(SubpixelEdges, EdgePointIsTheSameAlongAnyNormalDirectionInside) {
+  // A slanted normal: the samples are interpolated (every sample inside: the unchecked path).
+  const auto I = stepImage(30.25);
+  const double nu = std::cos(0.2), nv = std::sin(0.2);
+  const auto p = refineEdgePoint(I, vpImagePoint(24, 30), nu, nv);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->get_u(), 30.25, 0.1);
+}
+
+}  // namespace
+}  // namespace primservo
