@@ -349,9 +349,7 @@ class EllipseTracker : public PrimitiveTracker {
       if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
-    // A whole contour is well conditioned: the normal equations do (a third of the cost).
-    const auto fitted =
-        fitEllipse(edges, cam_, arc_.whole() ? EllipseSolver::normal_equations : EllipseSolver::opencv);
+    const auto fitted = fitEllipse(edges, cam_);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
     auto &distances = distances_;
     distances.clear();
