@@ -126,7 +126,8 @@ for seq, r in result["tracking"].items():
     p, v = r["primservo"], r["visp"]
     row(f"track {seq} ({r['tracked']} frames)", f"{p['track_us']:.0f} µs", f"{v['track_us']:.0f} µs", f"{r['ratio']:.2f}",
         f"bare {'vpMeEllipse' if seq == 'sphere' else 'vpMeLine x2'}; {a} median {p[a + '_median']:.3g} vs {v[a + '_median']:.3g}, "
-        f"{b} median {p[b + '_median']:.3g} vs {v[b + '_median']:.3g}; {r['primservo_restarts']} restarts")
+        f"{b} median {p[b + '_median']:.3g} vs {v[b + '_median']:.3g}; {r['primservo_restarts']} restarts; "
+        f"frame from memory: {r['cold']['primservo_us']:.0f} vs {r['cold']['visp_us']:.0f} µs, {r['cold']['ratio']:.2f}")
 c = result["control"]
 row("control step (cylinder, 4 features)", f"{c['task_function_us']:.2f} µs", f"{c['vpservo_us']:.2f} µs", f"{c['ratio']:.2f}",
     f"vpServo::computeControlLaw, |Δv| ≤ {c['max_velocity_difference']:.1g}")

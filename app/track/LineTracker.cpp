@@ -34,11 +34,23 @@ vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double
   return ip;
 }
 
-/// Distance in pixels from a pixel to the line (normalised ρ, θ).
+/// Distance in pixels from a pixel to the line (normalised ρ, θ), its
+/// trigonometry done once for all the pixels.
+class LineDistance {
+ public:
+  LineDistance(const vpCameraParameters &cam, const ImageLine &l)
+      : c_(std::cos(l.theta) / cam.get_px()), s_(std::sin(l.theta) / cam.get_py()), norm_(std::hypot(c_, s_)),
+        u0_(cam.get_u0()), v0_(cam.get_v0()), rho_(l.rho) {}
+  double operator()(const vpImagePoint &p) const {
+    return std::fabs(c_ * (p.get_u() - u0_) + s_ * (p.get_v() - v0_) - rho_) / norm_;
+  }
+
+ private:
+  double c_, s_, norm_, u0_, v0_, rho_;
+};
+
 double pixelDistance(const vpCameraParameters &cam, const ImageLine &l, const vpImagePoint &p) {
-  const double c = std::cos(l.theta) / cam.get_px(), s = std::sin(l.theta) / cam.get_py();
-  const double f = c * (p.get_u() - cam.get_u0()) + s * (p.get_v() - cam.get_v0()) - l.rho;
-  return std::fabs(f) / std::hypot(c, s);
+  return LineDistance(cam, l)(p);
 }
 
 class LinesTracker : public PrimitiveTracker {
@@ -223,7 +235,8 @@ class LinesTracker : public PrimitiveTracker {
     const ImageLine result = fitted ? *fitted : tracked;
     auto &distances = distances_;
     distances.clear();
-    for (const auto &p : edges) distances.push_back(pixelDistance(cam_, result, p));
+    const LineDistance to_result(cam_, result);
+    for (const auto &p : edges) distances.push_back(to_result(p));
     sorted_.assign(distances.begin(), distances.end());
     residuals_[k] = medianInPlace(sorted_);
     measurement_.lines[k] = result;

@@ -51,9 +51,10 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
   const double u0 = site.get_u(), v0 = site.get_v();
   // The samples lie on a segment: when both of its ends are inside, all are,
   // and no sample needs its own bounds check (the common case, and the cost).
+  // The bound is bilinear()'s replicate clamp: inside it, both modes agree.
   const double reach_u = M * std::fabs(nu), reach_v = M * std::fabs(nv);
-  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1 &&
-                      v0 + reach_v < I.getHeight() - 1;
+  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1.001 &&
+                      v0 + reach_v < I.getHeight() - 1.001;
   for (int k = 0; k < n; ++k) {
     const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
     samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v, beyond);
@@ -100,6 +101,7 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
 std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
                                  const ImageLine &reference) {
   std::vector<std::array<double, 2>> xy;
+  xy.reserve(points.size());
   for (const auto &p : points) {
     double x = 0, y = 0;
     vpPixelMeterConversion::convertPoint(cam, p, x, y);
@@ -127,8 +129,11 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
     line.theta = direction + M_PI / 2;
     line.rho = mx * std::cos(line.theta) + my * std::sin(line.theta);
     std::vector<double> residuals, kept;
+    residuals.reserve(xy.size());
+    kept.reserve(xy.size());
+    const double cos_theta = std::cos(line.theta), sin_theta = std::sin(line.theta);
     for (size_t k = 0; k < xy.size(); ++k) {
-      residuals.push_back(std::fabs(xy[k][0] * std::cos(line.theta) + xy[k][1] * std::sin(line.theta) - line.rho));
+      residuals.push_back(std::fabs(xy[k][0] * cos_theta + xy[k][1] * sin_theta - line.rho));
       if (keep[k]) kept.push_back(residuals.back());
     }
     // Drop sites more than 3 robust sigmas (and at least 0.5 px) off the line.
