@@ -3,7 +3,7 @@
 # The sources live in one folder per stage (README "Layout"); every folder is
 # an include directory, so that #include "LineTracker.h" works from anywhere.
 # "." keeps a file added at app/'s top level building until it finds its folder.
-set(PRIMSERVO_APP_FOLDERS . task render track loop io commands)
+set(PRIMSERVO_APP_FOLDERS . task primitives render track loop io commands)
 set(PRIMSERVO_APP_SOURCES)
 set(PRIMSERVO_APP_INCLUDES)
 foreach(folder ${PRIMSERVO_APP_FOLDERS})

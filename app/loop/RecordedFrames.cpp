@@ -9,20 +9,18 @@
 
 #include "AutoDetect.h"
 #include "ImageGeometry.h"
+#include "PrimitiveKind.h"
 
 namespace primservo {
 namespace {
 
 std::string sceneKey(size_t k) { return "scene[" + std::to_string(k) + "]"; }
 
+/// How the task says the primitive's tracker starts (init points, auto), if it says.
 const std::optional<ImageInit> &initOf(const Primitive &p) {
   static const std::optional<ImageInit> none;
-  if (const auto *c = std::get_if<CylinderPrimitive>(&p)) return c->init;
-  if (const auto *s = std::get_if<SpherePrimitive>(&p)) return s->init;
-  if (const auto *l = std::get_if<LinePrimitive>(&p)) return l->init;
-  if (const auto *e = std::get_if<EllipsePrimitive>(&p)) return e->init;
-  if (const auto *q = std::get_if<SquarePrimitive>(&p)) return q->init;
-  return none;
+  const std::optional<ImageInit> *init = kindOf(p).init(p);
+  return init ? *init : none;
 }
 
 vpImagePoint pixel(const PixelPoint &p) {
@@ -42,19 +40,9 @@ TrackerSeed seedFromPoints(const Task &task, size_t k, const ImageInit &init, un
       throw ConfigError(task.source, sceneKey(k) + ".init", text.str());
     }
   }
-  TrackerSeed seed;
-  const Primitive &p = task.scene[k];
-  if (std::holds_alternative<CylinderPrimitive>(p)) {
-    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
-    seed.lines.push_back({pixel(init.points[2]), pixel(init.points[3])});
-  } else if (std::holds_alternative<LinePrimitive>(p)) {
-    seed.lines.push_back({pixel(init.points[0]), pixel(init.points[1])});
-  } else if (std::holds_alternative<SquarePrimitive>(p)) {
-    seed = seedFromCorners({pixel(init.points[0]), pixel(init.points[1]), pixel(init.points[2]), pixel(init.points[3])});
-  } else {
-    for (const auto &q : init.points) seed.ellipse_points.push_back(pixel(q));
-  }
-  return seed;
+  std::vector<vpImagePoint> pixels;
+  for (const auto &p : init.points) pixels.push_back(pixel(p));
+  return kindOf(task.scene[k]).seedFromPoints(pixels);
 }
 
 nlohmann::json pointsRecord(const Primitive &p, const ImageInit &init) {

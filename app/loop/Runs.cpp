@@ -3,6 +3,7 @@
 #include "FrameWriter.h"
 #include "ImageSource.h"
 #include "OutputFolder.h"
+#include "PrimitiveKind.h"
 #include "RecordedFrames.h"
 #include "RenderedFrames.h"
 #include "RunLog.h"
@@ -17,19 +18,18 @@ void checkSimulatable(const Task &task) {
   if (!task.cMo) throw ConfigError(task.source, "pose.initial", "missing key (simulate starts the camera there)");
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    if (!std::holds_alternative<CylinderPrimitive>(p) && !std::holds_alternative<SpherePrimitive>(p) &&
-        !std::holds_alternative<SquarePrimitive>(p))
+    if (!kindOf(p).simulated())
       throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
-                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use cylinder, sphere or square)");
+                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use " + simulatedKindNames() + ")");
   }
 }
 
 void checkRunnable(const Task &task) {
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    if (std::holds_alternative<PointPrimitive>(p))
+    if (!kindOf(p).tracked())
       throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
-                        "point cannot be tracked in run (use cylinder, sphere, square, line or ellipse)");
+                        primitiveTypeName(p) + " cannot be tracked in run (use " + trackedKindNames() + ")");
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "PrimitiveKind.h"
+
 namespace primservo {
 namespace {
 
@@ -16,17 +18,7 @@ Vec3 normalized(const Vec3 &a) {
 
 }  // namespace
 
-std::string primitiveTypeName(const Primitive &primitive) {
-  struct Namer {
-    std::string operator()(const CylinderPrimitive &) const { return "cylinder"; }
-    std::string operator()(const SpherePrimitive &) const { return "sphere"; }
-    std::string operator()(const SquarePrimitive &) const { return "square"; }
-    std::string operator()(const LinePrimitive &) const { return "line"; }
-    std::string operator()(const PointPrimitive &) const { return "point"; }
-    std::string operator()(const EllipsePrimitive &) const { return "ellipse"; }
-  };
-  return std::visit(Namer{}, primitive);
-}
+std::string primitiveTypeName(const Primitive &primitive) { return kindOf(primitive).name(); }
 
 std::array<Vec3, 2> squareEdgeFrame(const SquarePrimitive &square) {
   const Vec3 n = normalized(square.normal);

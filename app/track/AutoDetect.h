@@ -79,6 +79,14 @@ class Detector {
   TrackerSeed detect(const Primitive &primitive, std::string &description, nlohmann::json &record,
                      const DetectionHint &hint = {});
 
+  /// The finders of each kind of primitive (its PrimitiveKind::detect calls
+  /// one): the longest straight edge, the two limbs of a cylinder, a
+  /// square's outline, an ellipse. Each throws DetectionFailed.
+  TrackerSeed findLine(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+  TrackerSeed findLimbs(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+  TrackerSeed findQuadrilateral(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+  TrackerSeed findEllipse(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+
   const std::vector<DetectedLine> &lines() const { return lines_; }
   const std::vector<DetectedEllipse> &ellipses() const { return ellipses_; }
 
