@@ -1,5 +1,7 @@
 #include "Runs.h"
 
+#include <sstream>
+
 #include "FrameWriter.h"
 #include "ImageSource.h"
 #include "OutputFolder.h"
@@ -18,10 +20,17 @@ void checkSimulatable(const Task &task) {
   if (!task.cMo) throw ConfigError(task.source, "pose.initial", "missing key (simulate starts the camera there)");
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    if (!kindOf(p).simulated())
-      throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
-                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use " + simulatedKindNames() + ")");
+    kindOf(p).checkSimulated(p, task.source, "scene[" + std::to_string(k) + "]");
   }
+}
+
+/// Where the saved frames and the video went, one note each.
+void sayWhereFramesWent(const FrameWriter &frames, RunMessages &messages) {
+  std::ostringstream where;
+  frames.printWhere(where);
+  std::string line;
+  std::istringstream lines(where.str());
+  while (std::getline(lines, line)) messages.note(line);
 }
 
 void checkRunnable(const Task &task) {
@@ -49,7 +58,9 @@ RunOutcome simulateTask(const SimulateOptions &options, RunMessages &messages) {
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
   source.setFrameWriter(frames);
-  return runServoLoop(source, {task, session, log, messages, "simulate", options.task_path, options.out_dir});
+  RunOutcome outcome = runServoLoop(source, {task, session, log, messages, "simulate", options.task_path, options.out_dir});
+  sayWhereFramesWent(frames, messages);
+  return outcome;
 }
 
 RunOutcome runOnImages(const RunOptions &options, RunMessages &messages) {
@@ -65,7 +76,9 @@ RunOutcome runOnImages(const RunOptions &options, RunMessages &messages) {
   copyTaskFile(options.task_path, options.out_dir);
   FrameWriter frames(options.out_dir, options.save_frames, options.video, 1.0 / task.control.dt);
   RecordedFrames source(task, session, images, options, frames, messages);
-  return runServoLoop(source, {task, session, log, messages, "run", options.task_path, options.out_dir});
+  RunOutcome outcome = runServoLoop(source, {task, session, log, messages, "run", options.task_path, options.out_dir});
+  sayWhereFramesWent(frames, messages);
+  return outcome;
 }
 
 }  // namespace primservo

@@ -40,6 +40,9 @@ class PrimitiveKind {
   /// Whether simulate renders and tracks it, and whether run tracks it.
   virtual bool simulated() const { return false; }
   virtual bool tracked() const { return true; }
+  /// Throws ConfigError (file `source`, the primitive's `key` "scene[k]") when
+  /// simulate cannot render and track this one.
+  virtual void checkSimulated(const Primitive &primitive, const std::string &source, const std::string &key) const;
   /// Its tracker, with the task's settings. Throws std::invalid_argument when it has none.
   virtual std::unique_ptr<PrimitiveTracker> tracker(const TrackerSpec &settings, const vpCameraParameters &cam) const;
   /// Where its tracker starts when the geometry is known (simulate): the image

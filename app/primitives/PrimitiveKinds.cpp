@@ -47,6 +47,12 @@ std::string trackedKindNames() {
   return namesInWords([](const PrimitiveKind &kind) { return kind.tracked(); });
 }
 
+void PrimitiveKind::checkSimulated(const Primitive &, const std::string &source, const std::string &key) const {
+  if (!simulated())
+    throw ConfigError(source, key + ".type",
+                      name() + " cannot be rendered and tracked in simulate (use " + simulatedKindNames() + ")");
+}
+
 std::unique_ptr<PrimitiveTracker> PrimitiveKind::tracker(const TrackerSpec &, const vpCameraParameters &) const {
   throw std::invalid_argument(name() + " primitives have no tracker");
 }

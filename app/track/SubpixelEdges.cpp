@@ -11,12 +11,24 @@
 namespace primservo {
 namespace {
 
-double bilinear(const vpImage<unsigned char> &I, double u, double v) {
+double bilinear(const vpImage<unsigned char> &I, double u, double v, BeyondBorder beyond) {
+  if (beyond == BeyondBorder::replicate) {
+    u = std::clamp(u, 0.0, I.getWidth() - 1.001);
+    v = std::clamp(v, 0.0, I.getHeight() - 1.001);
+  }
   const int j = static_cast<int>(std::floor(u)), i = static_cast<int>(std::floor(v));
   if (i < 0 || j < 0 || i + 1 >= static_cast<int>(I.getHeight()) || j + 1 >= static_cast<int>(I.getWidth()))
     return NAN;
   const double a = u - j, b = v - i;
   return (1 - a) * (1 - b) * I[i][j] + a * (1 - b) * I[i][j + 1] + (1 - a) * b * I[i + 1][j] + a * b * I[i + 1][j + 1];
+}
+
+/// bilinear() for a point known to have its four pixels in the image (u, v ≥ 0).
+inline double bilinearInside(const vpImage<unsigned char> &I, double u, double v) {
+  const int j = static_cast<int>(u), i = static_cast<int>(v);
+  const double a = u - j, b = v - i;
+  const unsigned char *row = I[i], *next = I[i + 1];
+  return (1 - a) * (1 - b) * row[j] + a * (1 - b) * row[j + 1] + (1 - a) * b * next[j] + a * b * next[j + 1];
 }
 
 // Levels on each side of an edge are fitted on samples kLevelNear … kLevelFar pixels away.
@@ -30,14 +42,21 @@ double median(std::vector<double> values) {
 }  // namespace
 
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
-                                            double nv, int reach) {
+                                            double nv, int reach, BeyondBorder beyond) {
   // Intensity samples at t = −M … M along the normal (M leaves room for the
   // level fits on both sides of a peak found within ±reach).
   const int M = reach + kLevelFar + 1, n = 2 * M + 1;
   double samples[64];
   if (n > 64) return std::nullopt;
+  const double u0 = site.get_u(), v0 = site.get_v();
+  // The samples lie on a segment: when both of its ends are inside, all are,
+  // and no sample needs its own bounds check (the common case, and the cost).
+  const double reach_u = M * std::fabs(nu), reach_v = M * std::fabs(nv);
+  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1 &&
+                      v0 + reach_v < I.getHeight() - 1;
   for (int k = 0; k < n; ++k) {
-    samples[k] = bilinear(I, site.get_u() + (k - M) * nu, site.get_v() + (k - M) * nv);
+    const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
+    samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v, beyond);
     if (std::isnan(samples[k])) return std::nullopt;
   }
   // The strongest central difference within ±reach: the edge's pixel.
@@ -144,7 +163,11 @@ std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &poi
   for (const auto &p : points) uv.emplace_back(static_cast<float>(p.get_u() - mu), static_cast<float>(p.get_v() - mv));
   cv::RotatedRect fit;
   try {
-    fit = cv::fitEllipseDirect(uv);
+    // Not fitEllipseDirect: in Debian's OpenCV 4.6 it departs from the other
+    // fits on a short arc (0.6 px of centre on ellipse-1's frame 39, where
+    // fitEllipse and fitEllipseAMS agree with each other and with OpenCV 5.1's
+    // three fits to 0.03 px).
+    fit = cv::fitEllipse(uv);
   } catch (const cv::Exception &) {
     return std::nullopt;
   }

@@ -16,10 +16,11 @@ import sys
 import time
 from pathlib import Path
 
-from .runner import HarnessError, find_primservo
+from .runner import HarnessError, locate_primservo, say_which_primservo
 from .study_results import write_tables
 from .study_runners import run_one
 from .study_spec import SpecError, load_spec
+from .study_timing import breakdown, format_breakdown
 
 
 class Progress:
@@ -93,19 +94,21 @@ def _terminate_as_interrupt(signum, frame):
 
 
 def _check_runner(spec, exe):
-    """The runner the spec asks for exists here (else one line naming the key); returns the executable."""
+    """The runner the spec asks for exists here (else one line naming the key); returns
+    (the executable, where it was found), or (None, None) for runner: python."""
     if spec.runner == "python":
         import importlib.util
         if importlib.util.find_spec("primservo") is None:
             raise SpecError(f"{spec.path}: runner: python needs the primservo Python module (pip install .)")
-        return None
-    exe = str(find_primservo(exe))
+        return None, None
+    found, origin = locate_primservo(exe)
+    exe = str(found)
     if spec.mode == "geometric":
         import subprocess
         help_text = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60).stdout
         if "--geometric" not in help_text:
             raise SpecError(f"{spec.path}: mode: geometric needs `primservo simulate --geometric`, which {exe} lacks")
-    return exe
+    return exe, origin
 
 
 def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, exe=None, quiet=False):
@@ -113,7 +116,8 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     spec = load_spec(spec_path)
     out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
     _open_folder(spec, out)
-    exe = _check_runner(spec, exe)
+    exe, origin = _check_runner(spec, exe)
+    say_which_primservo("sweep", exe, origin)
     n = spec.total if runs is None else min(int(runs), spec.total)
     if n < 1:
         raise SpecError(f"--runs: expected >= 1, got {runs}")
@@ -129,8 +133,14 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     progress = Progress(n, len(results), quiet)
     interrupted = False
     t0 = time.time()
+    session_rows, cluster_start_s, n_workers = [], 0.0, workers or os.cpu_count() or 1
     if todo:
         client, cluster = _client(workers, scheduler)
+        cluster_start_s = time.time() - t0
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {})) or n_workers
+        except Exception:  # noqa: BLE001 - only the breakdown's denominator
+            pass
         futures = {}
         previous_term = signal.signal(signal.SIGTERM, _terminate_as_interrupt)  # SIGTERM stops as Ctrl-C does
         try:
@@ -153,6 +163,7 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                 res.update(values=d.values, redraws=d.redraws)
                 (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
                 results[d.index] = res
+                session_rows.append(res)
                 progress.add(not res.get("converged"))
         except KeyboardInterrupt:
             interrupted = True
@@ -167,7 +178,11 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                 pass
     elapsed = time.time() - t0
     ordered = [results[d.index] for d in draws if d.index in results]
-    summary = write_tables(ordered, out, spec, requested=n, elapsed_s=elapsed, workers=workers, scheduler=scheduler)
+    timing = breakdown(session_rows, elapsed, n_workers, cluster_start_s) if session_rows else None
+    summary = write_tables(ordered, out, spec, requested=n, elapsed_s=elapsed, workers=workers, scheduler=scheduler,
+                           time_breakdown=timing)
+    if timing and not quiet:
+        print(format_breakdown(timing), file=sys.stderr)
     try:
         from .study_report import write_report
         write_report(out)
