@@ -9,9 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# The loop needs core, vs, visual_features and me; io only the image-file
+# The loop needs core, vs, visual_features, me and blob (vpDot2, the points); io only the image-file
 # plugin (app/io/plugins) and the tests.
-find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features visp_me visp_io)
+find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features visp_me visp_blob visp_io)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -17,7 +17,7 @@ target_include_directories(primservo_app PUBLIC ${PRIMSERVO_APP_INCLUDES})
 # No visp_io, no OpenCV video or codecs here: they and their ~220 shared
 # libraries live in the image-file plugin, loaded when a run reads or writes
 # image files (ImageFiles.h), so that every other process starts fast.
-target_link_libraries(primservo_app PUBLIC visp_ext yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
+target_link_libraries(primservo_app PUBLIC visp_ext visp_blob yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
                       opencv_imgproc gsl ${CMAKE_DL_LIBS})
 target_include_directories(primservo_app SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

@@ -37,6 +37,11 @@ void drawImageEllipse(vpImage<vpRGBa> &I, const vpCameraParameters &cam, const I
 void drawMeasurement(vpImage<vpRGBa> &I, const vpCameraParameters &cam, const ImageMeasurement &m, const vpColor &color) {
   for (const auto &l : m.lines) drawImageLine(I, cam, l.rho, l.theta, color);
   if (m.ellipse) drawImageEllipse(I, cam, *m.ellipse, color);
+  for (const auto &p : m.points) {
+    vpImagePoint ip;
+    ip.set_uv(cam.get_u0() + cam.get_px() * p.x, cam.get_v0() + cam.get_py() * p.y);
+    vpImageDraw::drawCircle(I, ip, 6, color, 1);
+  }
 }
 
 /// s_d drawn from the feature names: (rho, theta) pairs are lines; (xc, yc, mu)

@@ -111,6 +111,7 @@ void Renderer::render(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I)
   if (!plain_) std::copy(background_.begin(), background_.end(), frame_.begin());
   castPixelCentres(!plain_);
   resolveSilhouettes();
+  paintDots(cMo);
   if (settings_.light_gradient != 0.0) {
     const double step = width_ > 1 ? settings_.light_gradient / (width_ - 1) : 0.0;
     for (unsigned i = 0; i < height_; ++i) {

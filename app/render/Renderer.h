@@ -58,6 +58,7 @@ class Renderer {
   static constexpr double kAmbient = 140.0;     ///< grey at the limbs of cylinders and spheres
   static constexpr double kDiffuse = 80.0;      ///< added where the surface faces the camera
   static constexpr double kSquareGrey = 200.0;  ///< uniform grey of squares and of lines' half-planes
+  static constexpr double kDotGrey = 20.0;      ///< grey of the points' discs
 
   Renderer(std::vector<Primitive> scene, const vpCameraParameters &cam, unsigned width,
            unsigned height, const RenderSettings &settings);
@@ -148,6 +149,8 @@ class Renderer {
   Sample castPixel(double u, double v, const Span *spans, int j) const;
   void castPixelCentres(bool background_everywhere);
   void resolveSilhouettes();
+  /// Draws the scene's points as dark discs (RendererDots.cpp).
+  void paintDots(const vpHomogeneousMatrix &cMo);
   /// Grey level of a silhouette pixel from the edge lines in closed form;
   /// false when the pixel needs supersampling.
   bool exactCoverage(int i, int j, int id, const std::array<Sample, 4> &corners, float &grey) const;

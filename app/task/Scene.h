@@ -64,8 +64,12 @@ struct LinePrimitive {
   std::optional<ImageInit> init;
 };
 
+/// A point (paper eq. 4); simulate draws it as a dark disc of `radius`
+/// facing the camera, tracked as a dot (vpDot2).
 struct PointPrimitive {
   Vec3 position{0, 0, 0};
+  double radius = 0.01;
+  std::optional<ImageInit> init;  ///< run: the dot's centre in the first frame, [[u, v]]
 };
 
 /// An ellipse known only in the image (`run`): a circle or a blob's contour.

@@ -106,8 +106,14 @@ Primitive readPrimitive(const Reader &r) {
     return l;
   }
   if (type == "point") {
-    r.onlyKeys({"type", "position"});
-    return PointPrimitive{r.point("position")};
+    r.onlyKeys({"type", "position", "radius", "init"});
+    PointPrimitive p;
+    p.position = r.point("position");
+    p.radius = r.number("radius", p.radius, kSizeRange);
+    p.init = readInit(r, 1, "a point (the dot's centre)");
+    if (p.init && !p.init->automatic() && p.init->points.size() != 1)
+      r.fail("init", "a point takes one point [[u, v]]: the dot's centre");
+    return p;
   }
   if (type == "ellipse") {
     r.onlyKeys({"type", "init"});

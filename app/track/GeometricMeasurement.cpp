@@ -23,6 +23,10 @@ std::vector<ImageMeasurement> GeometricMeasurement::measure(const vpHomogeneousM
         m.ellipse->n20 += d;
         m.ellipse->n02 += d;
       }
+      for (ImagePoint &p : m.points) {
+        p.x += sigma_ * normal_(engine_);
+        p.y += sigma_ * normal_(engine_);
+      }
     }
     measurements.push_back(std::move(m));
   }

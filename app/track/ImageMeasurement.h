@@ -19,11 +19,17 @@ struct ImageEllipse {
   double n20 = 0.0, n11 = 0.0, n02 = 0.0;
 };
 
-/// One primitive's measurement: its lines (a line 1, a cylinder 2, a square 4)
-/// or its ellipse (sphere, ellipse).
+/// An image point (a dot's centre of gravity), normalised coordinates.
+struct ImagePoint {
+  double x = 0.0, y = 0.0;
+};
+
+/// One primitive's measurement: its lines (a line 1, a cylinder 2, a square 4),
+/// its ellipse (sphere, ellipse) or its point (point).
 struct ImageMeasurement {
   std::vector<ImageLine> lines;
   std::optional<ImageEllipse> ellipse;
+  std::vector<ImagePoint> points;
 };
 
 }  // namespace primservo

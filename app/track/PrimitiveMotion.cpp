@@ -28,6 +28,7 @@ std::vector<double> flattenMeasurement(const ImageMeasurement &m) {
   std::vector<double> v;
   for (const auto &l : m.lines) v.insert(v.end(), {l.rho, l.theta});
   if (m.ellipse) v.insert(v.end(), {m.ellipse->xc, m.ellipse->yc, m.ellipse->n20, m.ellipse->n11, m.ellipse->n02});
+  for (const auto &p : m.points) v.insert(v.end(), {p.x, p.y});
   return v;
 }
 
@@ -35,7 +36,8 @@ ImageMeasurement unflattenMeasurement(const ImageMeasurement &shape, const std::
   ImageMeasurement m = shape;
   size_t i = 0;
   for (auto &l : m.lines) l.rho = v.at(i++), l.theta = v.at(i++);
-  if (m.ellipse) *m.ellipse = {v.at(i), v.at(i + 1), v.at(i + 2), v.at(i + 3), v.at(i + 4)};
+  if (m.ellipse) *m.ellipse = {v.at(i), v.at(i + 1), v.at(i + 2), v.at(i + 3), v.at(i + 4)}, i += 5;
+  for (auto &p : m.points) p.x = v.at(i++), p.y = v.at(i++);
   return m;
 }
 
@@ -58,6 +60,7 @@ std::vector<PrimitiveMotion::Kind> PrimitiveMotion::kinds(const ImageMeasurement
   std::vector<Kind> k;
   for (size_t i = 0; i < m.lines.size(); ++i) k.insert(k.end(), {Kind::Position, Kind::Angle});
   if (m.ellipse) k.insert(k.end(), {Kind::Position, Kind::Position, Kind::Moment, Kind::Moment, Kind::Moment});
+  for (size_t i = 0; i < m.points.size(); ++i) k.insert(k.end(), {Kind::Position, Kind::Position});
   return k;
 }
 

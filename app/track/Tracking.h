@@ -36,6 +36,7 @@ struct TrackerSeed {
   vpImagePoint ellipse_center;
   double n20 = 0, n11 = 0, n02 = 0;   ///< pixels²
   std::vector<vpImagePoint> ellipse_points;  ///< alternative to the moments
+  std::vector<vpImagePoint> dots;            ///< a point's dot: its centre
   /// Whether the lines come in the primitive's own order (from its geometry);
   /// otherwise the features are matched to the desired lines once at the start.
   bool ordered = false;

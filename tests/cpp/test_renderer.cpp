@@ -559,12 +559,31 @@ TEST(Renderer, LightGradientAddsLinearlyFromLeftToRight) {
   EXPECT_EQ(I[100][kWidth / 2], std::lround(kBackground + 40.0 * (kWidth / 2) / (kWidth - 1)));
 }
 
-TEST(Renderer, LinesPointsAndEllipsesAreNotDrawnAndImageIsResized) {
+TEST(Renderer, PointIsADarkDiscOfItsRadiusCentredOnItsImage) {
+  PointPrimitive point;
+  point.position = {0.01, 0, 0};  // seen from 1 m: u = 328, v = 240; radius 1 cm = 8 px
+  const vpImage<unsigned char> I = renderOnce({point}, pose(0, 0, 1, 0, 0, 0));
+  EXPECT_EQ(I[240][328], Renderer::kDotGrey);
+  EXPECT_EQ(I[240][328 + 6], Renderer::kDotGrey);
+  EXPECT_EQ(I[240][328 + 10], kBackground);
+  EXPECT_EQ(I[240][328 - 10], kBackground);
+  // The covered area (background − grey, over the contrast) is the disc's π r² = 201 px², and its centroid the point's image.
+  double area = 0, su = 0, sv = 0;
+  for (unsigned i = 0; i < I.getHeight(); ++i)
+    for (unsigned j = 0; j < I.getWidth(); ++j) {
+      const double cover = (double(kBackground) - I[i][j]) / (kBackground - Renderer::kDotGrey);
+      area += cover, su += cover * j, sv += cover * i;
+    }
+  EXPECT_NEAR(area, M_PI * 64, 0.02 * M_PI * 64);
+  EXPECT_NEAR(su / area, 328.0, 0.02);
+  EXPECT_NEAR(sv / area, 240.0, 0.02);
+}
+
+TEST(Renderer, LinesWithoutPlaneAndEllipsesAreNotDrawnAndImageIsResized) {
   LinePrimitive line;
   line.point = {0, 0, 0};
   line.direction = {0, 1, 0};
-  PointPrimitive point;
-  const vpImage<unsigned char> I = renderOnce({line, point, EllipsePrimitive{}}, pose(0, 0, 1, 0, 0, 0));
+  const vpImage<unsigned char> I = renderOnce({line, EllipsePrimitive{}}, pose(0, 0, 1, 0, 0, 0));
   ASSERT_EQ(I.getWidth(), kWidth);
   ASSERT_EQ(I.getHeight(), kHeight);
   for (unsigned k = 0; k < I.getSize(); ++k) ASSERT_EQ(I.bitmap[k], kBackground);
@@ -583,7 +602,7 @@ TEST(Renderer, OpenCylinderSeenAlongItsAxisShowsItsInside) {
   tube.axis = {0, 0, 1};
   // Camera 1 m before the near end, looking down the axis: the centre pixel sees through.
   const vpImage<unsigned char> I = renderOnce({tube}, pose(0, 0, 1.4, 0, 0, 0));
-  EXPECT_EQ(I[240][320], kBackground);
+  EXPECT_EQ(I[240][328 - 10], kBackground);
   tube.closed = true;
   const vpImage<unsigned char> J = renderOnce({tube}, pose(0, 0, 1.4, 0, 0, 0));
   EXPECT_EQ(J[240][320], Renderer::kAmbient + Renderer::kDiffuse);  // the end disc faces the light

@@ -145,11 +145,12 @@ TEST(RunBadInput, FewerThanFiveEllipsePoints) {
   expectBadInput(p, "at least 5");
 }
 
-TEST(RunBadInput, PointCannotBeTracked) {
+TEST(RunBadInput, PointTakesOneInitPoint) {
+  // A point is tracked as a dot (vpDot2) started from its centre: one pixel, not two.
   Fixture f(std::string("name: pt\n") + kCamera +
-            "scene:\n  - {type: point, position: [0, 0, 0]}\n"
+            "scene:\n  - {type: point, position: [0, 0, 0], init: [[320, 240], [330, 240]]}\n"
             "pose: {desired: [0, 0, 1, 0, 0, 0]}\n");
-  expectBadInput(f.run(), "scene[0].type");
+  expectBadInput(f.run(), "scene[0].init");
 }
 
 TEST(RunBadInput, SquareTakesItsFourCorners) {
