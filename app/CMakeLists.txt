@@ -3,7 +3,7 @@
 # The sources live in one folder per stage (README "Layout"); every folder is
 # an include directory, so that #include "LineTracker.h" works from anywhere.
 # "." keeps a file added at app/'s top level building until it finds its folder.
-set(PRIMSERVO_APP_FOLDERS . task render track loop io commands)
+set(PRIMSERVO_APP_FOLDERS . task primitives render track loop io commands)
 set(PRIMSERVO_APP_SOURCES)
 set(PRIMSERVO_APP_INCLUDES)
 foreach(folder ${PRIMSERVO_APP_FOLDERS})
@@ -17,7 +17,7 @@ target_include_directories(primservo_app PUBLIC ${PRIMSERVO_APP_INCLUDES})
 # No visp_io, no OpenCV video or codecs here: they and their ~220 shared
 # libraries live in the image-file plugin, loaded when a run reads or writes
 # image files (ImageFiles.h), so that every other process starts fast.
-target_link_libraries(primservo_app PUBLIC visp_ext yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
+target_link_libraries(primservo_app PUBLIC visp_ext visp_blob yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core
                       opencv_imgproc gsl ${CMAKE_DL_LIBS})
 target_include_directories(primservo_app SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

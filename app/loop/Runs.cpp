@@ -5,6 +5,7 @@
 #include "FrameWriter.h"
 #include "ImageSource.h"
 #include "OutputFolder.h"
+#include "PrimitiveKind.h"
 #include "RecordedFrames.h"
 #include "RenderedFrames.h"
 #include "RunLog.h"
@@ -19,16 +20,7 @@ void checkSimulatable(const Task &task) {
   if (!task.cMo) throw ConfigError(task.source, "pose.initial", "missing key (simulate starts the camera there)");
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    const std::string key = "scene[" + std::to_string(k) + "]";
-    if (const auto *line = std::get_if<LinePrimitive>(&p)) {
-      if (!line->geometry)
-        throw ConfigError(task.source, key + ".point", "a line known only in the image cannot be rendered (give point and direction)");
-      continue;  // drawn as the straight edge of a half-plane
-    }
-    if (!std::holds_alternative<CylinderPrimitive>(p) && !std::holds_alternative<SpherePrimitive>(p) &&
-        !std::holds_alternative<SquarePrimitive>(p))
-      throw ConfigError(task.source, key + ".type",
-                        primitiveTypeName(p) + " cannot be rendered and tracked in simulate (use cylinder, sphere, square or line)");
+    kindOf(p).checkSimulated(p, task.source, "scene[" + std::to_string(k) + "]");
   }
 }
 
@@ -44,9 +36,9 @@ void sayWhereFramesWent(const FrameWriter &frames, RunMessages &messages) {
 void checkRunnable(const Task &task) {
   for (size_t k = 0; k < task.scene.size(); ++k) {
     const auto &p = task.scene[k];
-    if (std::holds_alternative<PointPrimitive>(p))
+    if (!kindOf(p).tracked())
       throw ConfigError(task.source, "scene[" + std::to_string(k) + "].type",
-                        "point cannot be tracked in run (use cylinder, sphere, square, line or ellipse)");
+                        primitiveTypeName(p) + " cannot be tracked in run (use " + trackedKindNames() + ")");
   }
 }
 
