@@ -61,7 +61,8 @@ def test_local_cluster_of_two_workers_writes_the_tables_and_resumes(tmp_path, pr
         assert float(r["render_s"]) + float(r["track_s"]) <= float(r["wall_s"])
     timing = summary["time_breakdown"]
     assert timing["runs"] == 4 and timing["workers"] == 2
-    assert sum(timing["parts_s"].values()) == pytest.approx(timing["worker_s"], rel=1e-3)
+    # each part and the total are rounded to 0.01 s: their sum is within half a hundredth per term
+    assert sum(timing["parts_s"].values()) == pytest.approx(timing["worker_s"], abs=0.005 * (len(timing["parts_s"]) + 1))
     # resume: nothing re-run, two more draws run alone
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/result.json")}
     summary, _ = run_study(small_spec(tmp_path, runs=6), out, workers=2, exe=primservo_exe, quiet=True)
