@@ -192,12 +192,18 @@ class EllipseTracker : public PrimitiveTracker {
     // onto the shading), or when only an arc of a whole ellipse's sites is
     // left (a poorly conditioned fit): the contour is then sampled again.
     const bool one_arc = arc_.whole() && ellipse_->numberOfSignal() < kResampleFraction * ellipse_->getExpectedDensity();
-    if (!resample && (strays || one_arc)) {
+    if (!resample && one_arc) {
+      // The arc's fit is poorly conditioned (off by a pixel and more): start
+      // again from the prediction, with the frame's search range, and measure.
+      ++restarts_;
+      RangeFor range(me_, guide.range);
+      startAt(I, predicted, "restart failed", guide.range);
+      measure(I);
+    } else if (!resample && strays) {
       const ImageMeasurement refined = measurement_;
       ++restarts_;
       startAt(I, *refined.ellipse, "restart failed", 1);
-      if (one_arc) measure(I);
-      else measurement_ = refined;
+      measurement_ = refined;
     }
     judge(ellipse_->numberOfSignal(), arc_.fraction * 360.0 / settings_.ellipse_sample_step);
   }
@@ -349,7 +355,9 @@ class EllipseTracker : public PrimitiveTracker {
       if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm)) edges.push_back(*refined);
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
-    const auto fitted = fitEllipse(edges, cam_);
+    // A whole contour is well conditioned: the normal equations do (a third of the cost).
+    const auto fitted =
+        fitEllipse(edges, cam_, arc_.whole() ? EllipseSolver::normal_equations : EllipseSolver::opencv);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
     auto &distances = distances_;
     distances.clear();

@@ -184,6 +184,62 @@ std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &poi
                       (a * a - b * b) * s * c / 4, (a * a * s * s + b * b * c * c) / 4};
 }
 
+/// The same fit as cv::fitEllipse (the algebraic least-squares ellipse), in two steps: the
+/// conic a x² + b xy + c y² + d x + e y = 1 gives the centre (where its
+/// gradient vanishes); the centred conic q0 X² + q1 XY + q2 Y² = 1 then gives
+/// the axes, Σ = Q⁻¹ / 4 with Q = [q0, q1/2; q1/2, q2]. It is the fit of
+/// OpenCV's cv::fitEllipse (not fitEllipseDirect: in Debian's OpenCV 4.6 that
+/// departs from the other fits on a short arc, 0.6 px of centre on
+/// ellipse-1's frame 39, where fitEllipse and fitEllipseAMS agree with each
+/// other and with OpenCV 5.1's three fits to 0.03 px), solved here from its
+/// normal equations (5×5, then 3×3) in double: a third of the cost of the
+/// SVD of the N×5 system, and no float rounding.
+std::optional<PixelEllipse> normalEquationsEllipse(const std::vector<vpImagePoint> &points) {
+  if (points.size() < 6) return std::nullopt;
+  // Centred on the mean and scaled to unit spread: the equations stay well conditioned.
+  double mu = 0, mv = 0;
+  for (const auto &p : points) mu += p.get_u(), mv += p.get_v();
+  mu /= points.size();
+  mv /= points.size();
+  double spread = 0;
+  for (const auto &p : points) spread += (p.get_u() - mu) * (p.get_u() - mu) + (p.get_v() - mv) * (p.get_v() - mv);
+  const double scale = std::sqrt(spread / points.size());
+  if (!(scale > 0)) return fitPixelEllipse(points);
+  cv::Matx<double, 5, 5> normal = cv::Matx<double, 5, 5>::zeros();
+  cv::Vec<double, 5> rhs = cv::Vec<double, 5>::all(0);
+  for (const auto &p : points) {
+    const double x = (p.get_u() - mu) / scale, y = (p.get_v() - mv) / scale;
+    const double row[5] = {x * x, x * y, y * y, x, y};
+    for (int r = 0; r < 5; ++r) {
+      rhs[r] += row[r];
+      for (int c = r; c < 5; ++c) normal(r, c) += row[r] * row[c];
+    }
+  }
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < r; ++c) normal(r, c) = normal(c, r);
+  const cv::Vec<double, 5> k = normal.solve(rhs, cv::DECOMP_CHOLESKY);
+  // Centre: 2a x0 + b y0 = −d, b x0 + 2c y0 = −e.
+  const double det = 4 * k[0] * k[2] - k[1] * k[1];
+  if (!(det > 0) || !std::isfinite(det)) return fitPixelEllipse(points);  // not an ellipse
+  const double x0 = (-2 * k[2] * k[3] + k[1] * k[4]) / det, y0 = (k[1] * k[3] - 2 * k[0] * k[4]) / det;
+  cv::Matx33d centred = cv::Matx33d::zeros();
+  cv::Vec3d centred_rhs(0, 0, 0);
+  for (const auto &p : points) {
+    const double X = (p.get_u() - mu) / scale - x0, Y = (p.get_v() - mv) / scale - y0;
+    const double row[3] = {X * X, X * Y, Y * Y};
+    for (int r = 0; r < 3; ++r) {
+      centred_rhs[r] += row[r];
+      for (int c = 0; c < 3; ++c) centred(r, c) += row[r] * row[c];
+    }
+  }
+  const cv::Vec3d q = centred.solve(centred_rhs, cv::DECOMP_CHOLESKY);
+  const double q11 = q[1] / 2, det_q = q[0] * q[2] - q11 * q11;
+  if (!(q[0] > 0 && det_q > 0) || !std::isfinite(det_q)) return fitPixelEllipse(points);
+  // Σ = Q⁻¹ / 4, in pixels (× scale²).
+  const double f = scale * scale / (4 * det_q);
+  return PixelEllipse{mu + scale * x0, mv + scale * y0, f * q[2], -f * q11, f * q[0]};
+}
+
 /// Approximate distance (pixels) of p to the ellipse boundary (p − c)ᵀ Σ⁻¹ (p − c) = 4.
 double distanceToEllipse(const PixelEllipse &e, const vpImagePoint &p) {
   const double det = e.n20 * e.n02 - e.n11 * e.n11;
@@ -195,8 +251,12 @@ double distanceToEllipse(const PixelEllipse &e, const vpImagePoint &p) {
 
 }  // namespace
 
-std::optional<ImageEllipse> fitEllipse(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam) {
-  auto fit = fitPixelEllipse(points);
+std::optional<ImageEllipse> fitEllipse(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
+                                       EllipseSolver solver) {
+  const auto solve = [solver](const std::vector<vpImagePoint> &p) {
+    return solver == EllipseSolver::normal_equations ? normalEquationsEllipse(p) : fitPixelEllipse(p);
+  };
+  auto fit = solve(points);
   if (!fit) return std::nullopt;
   // One pass of outlier rejection: sites that latched onto another edge.
   std::vector<double> distances;
@@ -206,7 +266,7 @@ std::optional<ImageEllipse> fitEllipse(const std::vector<vpImagePoint> &points, 
   for (size_t k = 0; k < points.size(); ++k)
     if (distances[k] <= limit) inliers.push_back(points[k]);
   if (inliers.size() < points.size()) {
-    if (auto refit = fitPixelEllipse(inliers)) fit = refit;
+    if (auto refit = solve(inliers)) fit = refit;
   }
   const double px = cam.get_px(), py = cam.get_py();
   ImageEllipse e;

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .runner import HarnessError, locate_primservo, say_which_primservo
 from .study_results import write_tables
-from .study_runners import run_one
+from .study_runners import run_one, write_result
 from .study_spec import SpecError, load_spec
 from .study_timing import breakdown, format_breakdown
 
@@ -148,7 +148,8 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
             for d in todo:
                 run_dir = out / "runs" / f"{d.index:05d}"
                 job = {"index": d.index, "task": d.task, "run_dir": str(run_dir.resolve()), "runner": spec.runner,
-                       "mode": spec.mode, "timeout": spec.timeout, "exe": exe}
+                       "mode": spec.mode, "timeout": spec.timeout, "exe": exe, "values": d.values,
+                       "redraws": d.redraws}
                 futures[client.submit(run_one, job, key=f"primservo-run-{spec.fingerprint()}-{d.index}",
                                       pure=False)] = d
             def keep(fut):
@@ -164,7 +165,7 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                 if res.get("interrupted"):  # stopped by a Ctrl-C that reached the run: not a result
                     return
                 res.update(values=d.values, redraws=d.redraws)
-                (out / "runs" / f"{d.index:05d}" / "result.json").write_text(json.dumps(res, indent=1))
+                write_result(out / "runs" / f"{d.index:05d}", res)
                 results[d.index] = res
                 session_rows.append(res)
                 progress.add(not res.get("converged"))
@@ -189,6 +190,18 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
                     cluster.close(timeout=10)
             except Exception:  # noqa: BLE001 - closing after Ctrl-C may race with dying workers
                 pass
+        if interrupted:
+            # A run its worker finished before the cluster closed wrote its result.json, even
+            # when its future was cancelled before the news came: the tables count it too.
+            for d in todo:
+                rj = out / "runs" / f"{d.index:05d}" / "result.json"
+                if d.index not in results and rj.exists():
+                    try:
+                        res = json.loads(rj.read_text())
+                    except (OSError, json.JSONDecodeError):
+                        continue
+                    results[d.index] = res
+                    session_rows.append(res)
     elapsed = time.time() - t0
     ordered = [results[d.index] for d in draws if d.index in results]
     timing = breakdown(session_rows, elapsed, n_workers, cluster_start_s) if session_rows else None

@@ -127,9 +127,19 @@ def _cpu_seconds():
     return time.thread_time() + children.ru_utime + children.ru_stime
 
 
+def write_result(run_dir, result):
+    """Writes a run's result.json whole or not at all (a reader never sees half a file)."""
+    path = Path(run_dir) / "result.json"
+    partial = path.with_name("result.json.part")
+    partial.write_text(json.dumps(result, indent=1))
+    partial.replace(path)
+
+
 def run_one(job):
-    """Runs one draw. ``job``: {index, task (dict), run_dir, runner, mode, timeout, exe}. Returns
-    the outcome dict (the worker writes only the run folder; the client keeps the results)."""
+    """Runs one draw. ``job``: {index, task (dict), run_dir, runner, mode, timeout, exe, values,
+    redraws}. Returns the outcome dict and, unless a Ctrl-C cut the run short, writes it as the
+    run folder's result.json: a run that finished is kept even when the client stops before it
+    hears of it (a resumed study does not run it again)."""
     run_dir = Path(job["run_dir"])
     run_dir.mkdir(parents=True, exist_ok=True)
     shutil.rmtree(run_dir / "run", ignore_errors=True)  # a run cut short earlier starts afresh
@@ -151,7 +161,7 @@ def run_one(job):
     s = summary or {}
     pose = s.get("pose_error") or {}
     px = float((job["task"].get("camera") or {}).get("px", 800.0))
-    return {
+    result = {
         "run": job["index"],
         "converged": bool(s.get("converged")),
         "convergence_iteration": s.get("convergence_iteration"),
@@ -168,3 +178,6 @@ def run_one(job):
         **stage_seconds(summary),
         "interrupted": bool(s.get("interrupted")),
     }
+    if not result["interrupted"]:
+        write_result(run_dir, {**result, "values": job.get("values", {}), "redraws": job.get("redraws", 0)})
+    return result

@@ -1,5 +1,6 @@
 // The sub-pixel refinement and the refits of app/track/SubpixelEdges.cpp:
-// the ellipse fit against exact ellipses, and the edge point of a step edge of
+// the ellipse fit against exact ellipses (both solvers, and the normal
+// equations against OpenCV's on noisy edges), and the edge point of a step edge of
 // known sub-pixel position well inside the image (samples taken without
 // bounds checks), along a slanted normal, and near the border (with them).
 
@@ -62,10 +63,35 @@ TEST(SubpixelEdges, EllipseFitRecoversAnExactEllipseWholeAndOnAnArc) {
   }
 }
 
+TEST(SubpixelEdges, NormalEquationsSolveTheSameFitAsOpenCvOnAWholeContour) {
+  const Ellipse e{300, 200, 60, 40, -0.7};
+  // Exact: to double rounding (OpenCV's float fit only to 1e-3 px, above).
+  const auto exact = fitEllipse(arc(e, 0, 2 * M_PI * 71 / 72, 72, 0, 1), kPixels, EllipseSolver::normal_equations);
+  ASSERT_TRUE(exact);
+  EXPECT_NEAR(exact->xc, e.uc, 1e-8);
+  EXPECT_NEAR(exact->yc, e.vc, 1e-8);
+  EXPECT_NEAR(exact->n20 + exact->n02, e.n20() + e.n02(), 1e-8 * (e.n20() + e.n02()));
+  // Noisy edges (σ = 0.1 px, none beyond the outlier limit): OpenCV's ellipse, to its float rounding.
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const auto points = arc(e, 0, 2 * M_PI * 71 / 72, 72, 0.1, seed);
+    const auto ours = fitEllipse(points, kPixels, EllipseSolver::normal_equations);
+    const auto opencv = fitEllipse(points, kPixels, EllipseSolver::opencv);
+    ASSERT_TRUE(ours && opencv);
+    EXPECT_NEAR(ours->xc, opencv->xc, 1e-3) << seed;
+    EXPECT_NEAR(ours->yc, opencv->yc, 1e-3) << seed;
+    EXPECT_NEAR(ours->n20, opencv->n20, 1e-4 * opencv->n20) << seed;
+    EXPECT_NEAR(ours->n11, opencv->n11, 1e-4 * opencv->n20) << seed;
+    EXPECT_NEAR(ours->n02, opencv->n02, 1e-4 * opencv->n20) << seed;
+    EXPECT_LT(std::hypot(ours->xc - e.uc, ours->yc - e.vc), 0.1) << seed;
+  }
+}
+
 TEST(SubpixelEdges, EllipseFitRefusesTooFewPoints) {
   const Ellipse e{300, 200, 60, 40, 0};
-  EXPECT_FALSE(fitEllipse(arc(e, 0, 1, 5, 0, 1), kPixels));
-  EXPECT_TRUE(fitEllipse(arc(e, 0, 3, 6, 0, 1), kPixels));
+  for (const auto solver : {EllipseSolver::opencv, EllipseSolver::normal_equations}) {
+    EXPECT_FALSE(fitEllipse(arc(e, 0, 1, 5, 0, 1), kPixels, solver));
+    EXPECT_TRUE(fitEllipse(arc(e, 0, 3, 6, 0, 1), kPixels, solver));
+  }
 }
 
 /// A vertical step edge at u = edge (area coverage), 60 → 180 grey levels.

@@ -3,6 +3,7 @@ ARCHITECTURE.md defines it — here a stand-in module, so the plumbing is tested
 import json
 import sys
 import types
+from pathlib import Path
 
 import yaml
 
@@ -83,3 +84,31 @@ def test_executable_runner_records_a_crash(tmp_path):
     res = run_one(job(tmp_path, task, runner="executable", exe=str(bad)))
     assert res["exit_code"] == 139 and res["failure_class"] == "error" and "boom" in res["reason"]
     assert not res["converged"]
+
+
+def test_a_finished_run_writes_its_result_and_an_interrupted_one_does_not(tmp_path, monkeypatch):
+    """The worker keeps what it finished: a Ctrl-C that reaches the client before the news of a
+    finished run does not lose it (the study's tables and a resume read result.json)."""
+    calls = []
+    monkeypatch.setitem(sys.modules, "primservo", fake_primservo_module(calls))
+    task = yaml.safe_load((SPECS / "paper_sphere.yaml").read_text())
+    task["render"] = {"seed": 5, "noise_sigma": 1}
+    res = run_one(job(tmp_path, task, values={"start.lateral": 0.03}, redraws=2))
+    kept = json.loads((tmp_path / "runs" / "00007" / "result.json").read_text())
+    assert kept == {**res, "values": {"start.lateral": 0.03}, "redraws": 2}
+    assert not list((tmp_path / "runs" / "00007").glob("*.part"))    # written whole, then renamed
+
+    interrupted = fake_primservo_module(calls)
+    plain = interrupted.simulate
+
+    def cut_short(task, iterations=None, out=None, geometric=False):
+        result = plain(task, iterations, out, geometric)
+        summary = dict(result.summary, interrupted=True)
+        (Path(out) / "summary.json").write_text(json.dumps(summary))
+        return result
+
+    interrupted.simulate = cut_short
+    monkeypatch.setitem(sys.modules, "primservo", interrupted)
+    other = tmp_path / "other"
+    res = run_one(job(other, task))
+    assert res["interrupted"] and not (other / "runs" / "00007" / "result.json").exists()
