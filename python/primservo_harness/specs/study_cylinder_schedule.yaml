@@ -7,6 +7,12 @@
 # (β ≈ α²/(2 − α)): with the first shipped 0.5, 0.1 the estimate learnt the drift too slowly and
 # the error peaked above 2e-3 3-10 iterations into a segment in 24 % of the draws (README,
 # "Studies: what the shipped ones say").
+# ViSP's adaptive gain λ(‖e‖∞) = 3 exp(−33 ‖e‖∞) + 1 (vpAdaptiveGain 4, 1, slope 100): λ ≈ 1, the
+# paper's, while the error is large (the vision phase's first steps), 4 once it is small (the
+# segments). Under a depth error in L a segment starts up to 25 % fast and the trajectory cost's
+# position term (eq. 19, gain λ) brings the speed back; at λ = 1 the lead gained meanwhile kept
+# the segment's mean speed up to 3 % high (76/1000 draws outside the paper's 2 %), at λ(0) = 4 it
+# is a quarter of that (README, "Studies: what the shipped ones say").
 task: ../../../data/tasks/cylinder.yaml
 runs: 1000
 seed: 2027
@@ -22,7 +28,9 @@ calibration:
   principal_point: {normal: [0, 5]}
   radius: {normal: [0, 0.05]}
   depth: {loguniform: [0.75, 1.33]}
-set: {control.target_motion: {alpha: 0.8, beta: 0.5, gamma: 0.0}}
+set:
+  control.target_motion: {alpha: 0.8, beta: 0.5, gamma: 0.0}
+  control.lambda: {zero: 4.0, infinity: 1.0, slope: 100.0}
 parameters:
   render.noise_sigma: {uniform: [0, 4]}
 report: {map: [calibration.focal, calibration.radius]}
