@@ -2,10 +2,11 @@
 // Sub-pixel refinement of ViSP's moving-edge sites. vpMeSite (3.5.0) places
 // each site on a whole pixel along its normal, which biases a fitted line by
 // up to half a pixel when the edge is nearly aligned with the pixel grid. Each
-// site is moved to the peak of the intensity gradient along its normal
-// (parabola through the three samples around the peak), then the primitive is
-// fitted again: total least squares for a line, OpenCV's ellipse fit for an
-// ellipse.
+// site is moved to where the intensity profile along its normal crosses the
+// mean of the two levels on either side of the edge (each a line fitted just
+// beyond the edge's ramp, so that shading and motion blur do not pull it),
+// then the primitive is fitted again: total least squares for a line, an
+// algebraic ellipse fit for an ellipse.
 
 #include <optional>
 #include <vector>
@@ -24,10 +25,25 @@ enum class BeyondBorder {
   replicate,  ///< the border pixels continue outside: an edge a few pixels from the border is still found
 };
 
+/// Where the levels on either side of a blurred edge (its ramp wider than a
+/// sharp edge's two or three samples) are fitted.
+enum class BlurredLevels {
+  /// Beyond the ramp's shorter half about the edge, the edge then placed by
+  /// the area under the profile: a blurred step with a shaded side (a limb)
+  /// within 0.3 px. For lines: on the hand-held sequences the worst line
+  /// frames fall from 9 px to under 1 px.
+  beyond_half_ramp,
+  /// Beyond the whole ramp, at the mid-level crossing. For ellipses: a small
+  /// sphere's inside is shaded steeply and curved, and the shorter half is
+  /// often the background's; measured better on the hand-held spheres.
+  beyond_ramp,
+};
+
 /// The edge point nearest `site` along the unit normal (nu, nv), in pixels;
 /// nothing when no clear gradient peak lies within `reach` pixels.
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
-                                            double nv, int reach = 3, BeyondBorder beyond = BeyondBorder::refuse);
+                                            double nv, int reach = 3, BeyondBorder beyond = BeyondBorder::refuse,
+                                            BlurredLevels levels = BlurredLevels::beyond_half_ramp);
 
 /// Line x cos θ + y sin θ = ρ (normalised) through edge points given in
 /// pixels, by total least squares with one pass of outlier rejection. The

@@ -122,6 +122,64 @@ TEST(SubpixelEdges, EdgePointOfAStepEdgeInsideAndNearTheBorder) {
   EXPECT_NEAR(replicated->get_u(), 4.4, 0.05);
 }
 
+/// A step edge blurred by motion over `width` pixels (a linear ramp from 60 to
+/// 180 centred on u = centre, its 50 % level), with a bump of `bump` grey
+/// levels on the ramp at u = bump_at: the gradient peak moves there.
+vpImage<unsigned char> blurredStepImage(double centre, double width, int bump_at, int bump) {
+  vpImage<unsigned char> I(48, 64);
+  for (unsigned i = 0; i < I.getHeight(); ++i)
+    for (unsigned j = 0; j < I.getWidth(); ++j) {
+      const double ramp = std::clamp((j - centre) / width + 0.5, 0.0, 1.0);
+      I[i][j] = static_cast<unsigned char>(std::lround(60 + 120 * ramp + (static_cast<int>(j) == bump_at ? bump : 0)));
+    }
+  return I;
+}
+
+TEST(SubpixelEdges, EdgePointOfAMotionBlurredEdgeIsItsMidGreyCrossingWhereverTheGradientPeaks) {
+  // A moving edge blurred over 8 px: its gradient is flat along the ramp, and
+  // texture or noise puts the peak anywhere on it. The levels must come from
+  // beyond the ramp; taken 2-4 px from such a peak they lie on the ramp and
+  // pull the crossing towards it (the hand-held sequences' fast frames).
+  for (const double centre : {30.0, 30.4}) {
+    for (const int side : {-1, 1}) {
+      const int bump_at = static_cast<int>(std::lround(centre)) + 3 * side;
+      const auto I = blurredStepImage(centre, 8, bump_at, side * 8);
+      const auto p = refineEdgePoint(I, vpImagePoint(24, bump_at - side), 1, 0);
+      ASSERT_TRUE(p) << centre << " " << side;
+      EXPECT_NEAR(p->get_u(), centre, 0.15) << centre << " " << side;
+    }
+  }
+  // Unblurred, the same edge is found as before (levels 2-4 px away).
+  const auto sharp = refineEdgePoint(stepImage(30.4), vpImagePoint(24, 30), 1, 0);
+  ASSERT_TRUE(sharp);
+  EXPECT_NEAR(sharp->get_u(), 30.4, 0.1);
+}
+
+TEST(SubpixelEdges, EdgePointOfABlurredShadedLimbIsTheStepNotTheMidLevelCrossing) {
+  // A limb: background 60, then the object from 100 rising 6 grey levels a
+  // pixel (shading), blurred over 7 px by motion. The blur lifts the profile
+  // where the slope meets the step, and the mid-level crossing moves 0.5-0.6 px
+  // off the limb. The area under the profile keeps it to 0.3 px: what is left
+  // is the area the blur carries across the window's sloped end, (6 − 0)·σ²/2
+  // over the step of 40 with σ² = 3.5²/3 (an estimate of σ² from the profile
+  // was tried, and too noisy on real frames to use).
+  for (const double limb : {30.0, 30.35}) {
+    vpImage<unsigned char> I(48, 64);
+    for (unsigned j = 0; j < I.getWidth(); ++j) {
+      double sum = 0;
+      const int n = 700;  // the box blur, integrated over the exposure
+      for (int k = 0; k < n; ++k) {
+        const double u = j - 3.5 + 7.0 * (k + 0.5) / n;
+        sum += u < limb ? 60 : 100 + 6 * (u - limb);
+      }
+      for (unsigned i = 0; i < I.getHeight(); ++i) I[i][j] = static_cast<unsigned char>(std::lround(sum / n));
+    }
+    const auto p = refineEdgePoint(I, vpImagePoint(24, std::round(limb) + 1), 1, 0);
+    ASSERT_TRUE(p) << limb;
+    EXPECT_NEAR(p->get_u(), limb, 0.35) << limb;
+  }
+}
+
 TEST(SubpixelEdges, EdgePointIsTheSameAlongAnyNormalDirectionInside) {
   // A slanted normal: the samples are interpolated (every sample inside: the unchecked path).
   const auto I = stepImage(30.25);

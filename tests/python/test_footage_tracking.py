@@ -21,10 +21,16 @@ from primservo_harness import taskfile as tf
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50)}
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
-# Hand-held frames: the accuracy holds on the median frame; on the few frames where
-# the camera turns sharply (up to 45 px/frame² at a leg change, with 0.3 of a frame of
-# motion blur) the worst frame is off by up to these, measured (README, "Tracking").
-TOL_HANDHELD_WORST = {"line_px": 3.0, "line_deg": 1.5, "sphere_px": 1.5, "ellipse_px": 1.5, "mu_rel": 0.08}
+# Hand-held frames: the accuracy holds on the median frame; the worst frame (fast
+# motion, 0.3 of a frame of motion blur; a limb whose inside is shaded) is off by up to
+# these, measured with the blurred-edge refinement (README, "Fast footage"): the line
+# 0.36 px / 0.24°, the cylinder 1.50 px / 0.86°, the sphere 1.34 px (before it: 1.98 px /
+# 0.71°, 2.81 px / 1.43°, 1.27 px).
+TOL_HANDHELD_WORST = {
+    "line": {"line_px": 0.5, "line_deg": 0.3, "mu_rel": 0.08},
+    "cylinder": {"line_px": 2.0, "line_deg": 1.0, "mu_rel": 0.08},
+    "sphere": {"sphere_px": 1.5, "ellipse_px": 1.5, "mu_rel": 0.08},
+}
 
 
 def task_with_override(path, out):
@@ -58,7 +64,7 @@ def test_handheld_sequences_are_tracked_with_default_settings(primservo_exe, han
     task = task_with_override(seq / "task.yaml", tmp_path)
     frames = len(list(seq.glob("image.*.png")))
     res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
-                           seq / "ground_truth.csv", tol=TOL_HANDHELD_WORST)
+                           seq / "ground_truth.csv", tol={**TOL, **TOL_HANDHELD_WORST[name]})
     assert_every_frame_tracked(res, run_dir, frames)
     assert_median_accuracy(run_dir, seq / "ground_truth.csv")
 
