@@ -23,7 +23,7 @@ ArcEdges searchArc(const vpImage<unsigned char> &I, const vpMe &me, const std::v
     if (site.getState() != vpMeSite::NO_SUPPRESSION) continue;
     vpImagePoint at;
     at.set_ij(site.ifloat, site.jfloat);
-    if (auto edge = refineEdgePoint(I, at, s.nu, s.nv, 3, BeyondBorder::refuse, BlurredLevels::beyond_ramp)) {
+    if (auto edge = refineEdgePoint(I, at, s.nu, s.nv, 3, BeyondBorder::refuse, BlurredLevels::as_sharp)) {
       found.sites.push_back(site);
       found.edges.push_back(*edge);
     }
@@ -40,7 +40,7 @@ std::vector<vpImagePoint> edgesAlongNormals(const vpImage<unsigned char> &I, con
   };
   for (const ArcSample &s : samples) {
     if (!inside(s.point, -reach)) continue;  // its whole search is outside the image
-    const auto edge = refineEdgePoint(I, s.point, s.nu, s.nv, reach, BeyondBorder::replicate, BlurredLevels::beyond_ramp);
+    const auto edge = refineEdgePoint(I, s.point, s.nu, s.nv, reach, BeyondBorder::replicate, BlurredLevels::as_sharp);
     if (edge && inside(*edge, margin)) edges.push_back(*edge);
   }
   return edges;

@@ -352,7 +352,7 @@ class EllipseTracker : public PrimitiveTracker {
       double nu = (n[2] * du - n[1] * dv) / det, nv = (-n[1] * du + n[0] * dv) / det;
       const double norm = std::hypot(nu, nv);
       if (norm <= 0) continue;
-      if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm, 3, BeyondBorder::refuse, BlurredLevels::beyond_ramp)) edges.push_back(*refined);
+      if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm, 3, BeyondBorder::refuse, BlurredLevels::as_sharp)) edges.push_back(*refined);
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
     // A whole contour is well conditioned: the normal equations do (a third of the cost).

@@ -96,7 +96,7 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
   };
   extend(core - (peak > M ? peak - M : M - peak) - 2);  // within the core samples
   // Near the border (replicated samples) a wide ramp may be the border's: the sharp edge's levels.
-  bool wide = hi - lo > 2 && beyond == BeyondBorder::refuse;
+  bool wide = hi - lo > 2 && beyond == BeyondBorder::refuse && levels == BlurredLevels::beyond_half_ramp;
   if (wide) {
     wide = read(M);  // the wide profile may leave the image: then the sharp edge's levels
     if (wide) extend(kMaxLevelNear - 1);
@@ -147,20 +147,16 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
     // (the sharp edge's levels would lie on the ramp).
     const auto first = crossing(lo - 1, hi + 1);
     if (!first) return std::nullopt;
-    if (levels == BlurredLevels::beyond_ramp) {
-      edge = first, left_end = lo - 1, right_start = hi + 1;
-    } else {
-      // Blur spreads an edge evenly about it: a ramp longer on one side is
-      // the shading of a limb's inside, whose curve far from the limb must
-      // stay out of the fit. Levels beyond the ramp's shorter half about the
-      // first crossing, then the area.
-      const double half = std::min(*first - lo, hi - *first);
-      if (half >= kLevelNear) {
-        left_end = static_cast<int>(std::floor(*first - half)) - 2;
-        right_start = static_cast<int>(std::ceil(*first + half)) + 2;
-        edge = crossing(left_end, right_start);
-        area = edge.has_value();
-      }
+    // Blur spreads an edge evenly about it: a ramp longer on one side is the
+    // shading of a limb's inside, whose curve far from the limb must stay out
+    // of the fit. Levels beyond the ramp's shorter half about the first
+    // crossing, then the area.
+    const double half = std::min(*first - lo, hi - *first);
+    if (half >= kLevelNear) {
+      left_end = static_cast<int>(std::floor(*first - half)) - 2;
+      right_start = static_cast<int>(std::ceil(*first + half)) + 2;
+      edge = crossing(left_end, right_start);
+      area = edge.has_value();
     }
   }
   if (!edge) edge = crossing(left_end = peak - kLevelNear, right_start = peak + kLevelNear);  // sharp: as ever

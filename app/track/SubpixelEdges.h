@@ -33,10 +33,11 @@ enum class BlurredLevels {
   /// within 0.3 px. For lines: on the hand-held sequences the worst line
   /// frames fall from 9 px to under 1 px.
   beyond_half_ramp,
-  /// Beyond the whole ramp, at the mid-level crossing. For ellipses: a small
-  /// sphere's inside is shaded steeply and curved, and the shorter half is
-  /// often the background's; measured better on the hand-held spheres.
-  beyond_ramp,
+  /// 2-4 px from the gradient peak, as for a sharp edge. For ellipses: a small
+  /// sphere's inside is shaded steeply and curved, and levels fitted beyond
+  /// its ramp moved `make bench`'s worst sphere frame from 0.16 to 0.29 px
+  /// (μ 0.46 % to 1.47 %) for no gain on the shipped hand-held sphere.
+  as_sharp,
 };
 
 /// The edge point nearest `site` along the unit normal (nu, nv), in pixels;

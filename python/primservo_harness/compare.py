@@ -11,7 +11,9 @@ truth than ``check.WRONG_OBJECT_PX`` (on another object).
 """
 from __future__ import annotations
 
+import hashlib
 import os
+import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,16 +65,33 @@ def find_bare(explicit=None):
     raise HarnessError("bare_me_track not found: build it (make build) or give --bare PATH")
 
 
+def generation_stamp(spec):
+    """What a generated sequence depends on: its spec and the harness's own code (renderer,
+    geometry). A sequence whose stamp differs is made again, so the table is never measured on
+    frames an older harness rendered."""
+    digest = hashlib.sha256(Path(spec).read_bytes())
+    for source in sorted(Path(__file__).parent.rglob("*.py")):
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
+
+
 def sequences(out_dir, generate_missing=True):
-    """The hand-held sequences (generated into out_dir/seq once) and the real ones present."""
+    """The hand-held sequences (generated into out_dir/seq, again when their spec or the
+    harness changed) and the real ones present."""
     from .generate import generate
     seqs = []
     for n in HANDHELD:
         folder = Path(out_dir) / "seq" / n
-        if not (folder / "ground_truth.csv").exists():
+        spec = SPECS / f"handheld_{n}.yaml"
+        stamp_file = folder / "generation.sha256"
+        stamp = generation_stamp(spec)
+        current = (folder / "ground_truth.csv").exists() and stamp_file.exists() and stamp_file.read_text() == stamp
+        if not current:
             if not generate_missing:
                 continue
-            generate(SPECS / f"handheld_{n}.yaml", folder)
+            shutil.rmtree(folder, ignore_errors=True)
+            generate(spec, folder)
+            stamp_file.write_text(stamp)
         seqs.append(Sequence(f"handheld-{n}", folder / "task.yaml", str(folder / "image.%04d.png"),
                              folder / "ground_truth.csv", len(list(folder.glob("image.*.png")))))
     for name, task, sub in REAL:

@@ -82,8 +82,11 @@ def _client(workers, scheduler):
     # group, and only this process should act on it, by cancelling and closing the cluster.
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
+        # Worker logs only above ERROR: at shutdown a worker whose heartbeat meets the closed
+        # scheduler logs an ERROR with a traceback (harmless, and alarming); a run's own
+        # failure reaches the client as its result.
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
     finally:
         signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster

@@ -66,3 +66,28 @@ def test_rows_count_tracked_frames_and_frames_on_another_object():
     table = M.format_markdown([row])
     assert table.splitlines()[2] == "| s | t | 4/5 | 0.25 / 20.00 | 0.00 / 0.00 | – | 1 |"
     assert all(line.count("|") == 8 for line in table.splitlines())
+
+
+def test_sequences_are_generated_again_when_their_spec_or_the_harness_changed(tmp_path, monkeypatch):
+    """A table measured on frames an older harness rendered is a stale figure: the sequences are
+    made again when the stamp (spec and harness code) differs, and reused when it does not."""
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    (specs / "handheld_line.yaml").write_text(SPEC)
+    monkeypatch.setattr(M, "SPECS", specs)
+    monkeypatch.setattr(M, "HANDHELD", ("line",))
+    monkeypatch.setattr(M, "VISP_IMAGES", tmp_path / "absent")
+    out = tmp_path / "out"
+    first = M.sequences(out)
+    assert [s.name for s in first] == ["handheld-line"] and first[0].frames == 9
+    folder = out / "seq" / "line"
+    (folder / "marker").write_text("kept")
+    M.sequences(out)
+    assert (folder / "marker").exists()                       # same spec, same harness: reused
+    (folder / "generation.sha256").write_text("an older harness")
+    M.sequences(out)
+    assert not (folder / "marker").exists()                   # stamp differs: made again
+    (folder / "marker").write_text("kept")
+    (specs / "handheld_line.yaml").write_text(SPEC.replace("seed: 3", "seed: 4"))
+    again = M.sequences(out)
+    assert not (folder / "marker").exists() and again[0].frames == 9

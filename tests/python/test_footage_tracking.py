@@ -23,9 +23,9 @@ REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
 # Hand-held frames: the issue's accuracy holds on the median frame; the worst frame (fast
 # motion, 0.3 of a frame of motion blur; a limb whose inside is shaded) is off by up to
-# these, measured with the blurred-edge refinement (README, "Fast footage"): the line
-# 0.36 px / 0.24°, the cylinder 1.50 px / 0.86°, the sphere 1.34 px (before it: 1.98 px /
-# 0.71°, 2.81 px / 1.43°, 1.27 px).
+# these, measured with the blurred-edge refinement of lines (README, "Fast footage"): the
+# line 0.36 px / 0.24°, the cylinder 1.50 px / 0.86°, the sphere 1.36 px (before it: 1.98 px
+# / 0.71° and 2.81 px / 1.43°).
 TOL_HANDHELD_WORST = {
     "line": {"line_px": 0.5, "line_deg": 0.3, "mu_rel": 0.08},
     "cylinder": {"line_px": 2.0, "line_deg": 1.0, "mu_rel": 0.08},
