@@ -312,7 +312,7 @@ class EllipseTracker : public PrimitiveTracker {
     std::vector<double> distances;
     for (const auto &e : found.edges) distances.push_back(pixelDistance(result, e));
     residual_ = median(distances);
-    measurement_ = {{}, *fitted};
+    measurement_ = {{}, *fitted, {}};
     arc_sites_ = std::move(found.sites);
     short_arc_ = true;
     whole_ = false;  // the next frame with enough contour in view starts ViSP's tracker again
@@ -338,7 +338,7 @@ class EllipseTracker : public PrimitiveTracker {
     PixelEllipse visp;
     visp.u = c.get_u(), visp.v = c.get_v(), visp.n20 = n[0], visp.n11 = n[1], visp.n02 = n[2];
     const ImageEllipse tracked = fromPixels(visp);
-    measurement_ = {{}, tracked};
+    measurement_ = {{}, tracked, {}};
     residual_ = 0;
     const double det = n[0] * n[2] - n[1] * n[1];
     if (!(det > 0)) throw TrackingLost("ellipse: degenerate (its moments are not those of an ellipse)");
@@ -355,7 +355,7 @@ class EllipseTracker : public PrimitiveTracker {
       if (auto refined = refineEdgePoint(I, site, nu / norm, nv / norm, 3, BeyondBorder::refuse, BlurredLevels::as_sharp)) edges.push_back(*refined);
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
-    // A whole contour is well conditioned: the normal equations do (a third of the cost).
+    // A whole contour is well conditioned: the normal equations do, cheaper than OpenCV's SVD.
     const auto fitted =
         fitEllipse(edges, cam_, arc_.whole() ? EllipseSolver::normal_equations : EllipseSolver::opencv);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 #include <visp3/core/vpPixelMeterConversion.h>
@@ -141,7 +141,7 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
   };
   std::optional<double> edge;
   int left_end = peak - kLevelNear, right_start = peak + kLevelNear;  // where the level fits end and start
-  bool area = false;
+  bool by_area = false;  // a blurred edge: placed by the area under the profile
   if (wide) {
     // Levels beyond the whole ramp first. No crossing between them: no edge
     // (the sharp edge's levels would lie on the ramp).
@@ -156,12 +156,12 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
       left_end = static_cast<int>(std::floor(*first - half)) - 2;
       right_start = static_cast<int>(std::ceil(*first + half)) + 2;
       edge = crossing(left_end, right_start);
-      area = edge.has_value();
+      by_area = edge.has_value();
     }
   }
   if (!edge) edge = crossing(left_end = peak - kLevelNear, right_start = peak + kLevelNear);  // sharp: as ever
   if (!edge) return std::nullopt;
-  if (area) {
+  if (by_area) {
     // Where a sloped side meets a blurred step the blur lifts the profile on
     // that side and the mid-level crossing moves off the edge (~ slope × blur
     // / 8 over the step's gradient). A blur (motion or lens, any symmetric
@@ -173,7 +173,7 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
     // carries across a sloped end of the window, Δslope × σ²/2.
     const int from = left_end - kLevelSpan, to = right_start + kLevelSpan;
     const double a = from - 0.5, b = to + 0.5;
-    double area = 0;
+    double area = 0;  // of the samples, one pixel each
     for (int k = from; k <= to; ++k) area += samples[k];
     auto integral = [](const Level &l, double x0, double x1) {
       return l.intercept * (x1 - x0) + 0.5 * l.slope * (x1 * x1 - x0 * x0);
@@ -252,13 +252,17 @@ struct PixelEllipse {
   double uc, vc, n20, n11, n02;
 };
 
+/// The mean of the points (u, v).
+std::pair<double, double> centroid(const std::vector<vpImagePoint> &points) {
+  double mu = 0, mv = 0;
+  for (const auto &p : points) mu += p.get_u(), mv += p.get_v();
+  return {mu / points.size(), mv / points.size()};
+}
+
 std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &points) {
   if (points.size() < 6) return std::nullopt;
   // OpenCV fits in float: centre the points first so no precision is lost.
-  double mu = 0, mv = 0;
-  for (const auto &p : points) mu += p.get_u(), mv += p.get_v();
-  mu /= points.size();
-  mv /= points.size();
+  const auto [mu, mv] = centroid(points);
   std::vector<cv::Point2f> uv;
   for (const auto &p : points) uv.emplace_back(static_cast<float>(p.get_u() - mu), static_cast<float>(p.get_v() - mv));
   cv::RotatedRect fit;
@@ -279,23 +283,17 @@ std::optional<PixelEllipse> fitPixelEllipse(const std::vector<vpImagePoint> &poi
                       (a * a - b * b) * s * c / 4, (a * a * s * s + b * b * c * c) / 4};
 }
 
-/// The same fit as cv::fitEllipse (the algebraic least-squares ellipse), in two steps: the
-/// conic a x² + b xy + c y² + d x + e y = 1 gives the centre (where its
+/// The same fit as cv::fitEllipse above (the algebraic least-squares ellipse), in two steps:
+/// the conic a x² + b xy + c y² + d x + e y = 1 gives the centre (where its
 /// gradient vanishes); the centred conic q0 X² + q1 XY + q2 Y² = 1 then gives
-/// the axes, Σ = Q⁻¹ / 4 with Q = [q0, q1/2; q1/2, q2]. It is the fit of
-/// OpenCV's cv::fitEllipse (not fitEllipseDirect: in Debian's OpenCV 4.6 that
-/// departs from the other fits on a short arc, 0.6 px of centre on
-/// ellipse-1's frame 39, where fitEllipse and fitEllipseAMS agree with each
-/// other and with OpenCV 5.1's three fits to 0.03 px), solved here from its
-/// normal equations (5×5, then 3×3) in double: a third of the cost of the
-/// SVD of the N×5 system, and no float rounding.
+/// the axes, Σ = Q⁻¹ / 4 with Q = [q0, q1/2; q1/2, q2]. Solved from its
+/// normal equations (5×5, then 3×3) in double instead of OpenCV's SVD of the
+/// N×5 system: the sphere's tracking went from 1.22× to 1.04× bare
+/// vpMeEllipse (`make bench`), and no float rounding.
 std::optional<PixelEllipse> normalEquationsEllipse(const std::vector<vpImagePoint> &points) {
   if (points.size() < 6) return std::nullopt;
   // Centred on the mean and scaled to unit spread: the equations stay well conditioned.
-  double mu = 0, mv = 0;
-  for (const auto &p : points) mu += p.get_u(), mv += p.get_v();
-  mu /= points.size();
-  mv /= points.size();
+  const auto [mu, mv] = centroid(points);
   double spread = 0;
   for (const auto &p : points) spread += (p.get_u() - mu) * (p.get_u() - mu) + (p.get_v() - mv) * (p.get_v() - mv);
   const double scale = std::sqrt(spread / points.size());

@@ -54,7 +54,7 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
 
 /// How fitEllipse solves its algebraic least squares: OpenCV's cv::fitEllipse
 /// (SVD of the N×5 system, in float), or the same equations' 5×5 normal
-/// equations in double (a third of the cost; fine on a whole contour).
+/// equations in double (cheaper; fine on a whole contour).
 enum class EllipseSolver { opencv, normal_equations };
 
 /// Ellipse (centre and n_ij, normalised) through edge points given in pixels.
