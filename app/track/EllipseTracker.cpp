@@ -7,6 +7,7 @@
 // that part alone), and an arc too short for vpMeEllipse (under 120° of its
 // parameter) is searched site by site (EllipseArcSearch) instead.
 
+#include <algorithm>
 #include <cmath>
 
 #include <visp3/me/vpMeEllipse.h>
@@ -32,6 +33,7 @@ constexpr double kDenseSettledPx = 0.05;       // until the centre moves less th
 constexpr double kDenseMargin = 2;             // px: an edge nearer the border may be the border's
 constexpr int kArcSamples = 360;
 constexpr double kSeedGapPx = 10.0;           // an initialised ellipse this far from its seed's centre took something else
+constexpr double kRetryShapeFraction = 0.2;    // a whole ellipse this far from its predicted moments is searched again
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -89,6 +91,13 @@ VisibleArc visibleArc(const PixelEllipse &e, unsigned width, unsigned height) {
              p.get_v() <= height - 1 - kBorderMargin;
   }
   return {static_cast<double>(count) / kArcSamples};
+}
+
+/// Largest relative gap between the moments of ellipse a and those of b (n11
+/// at the scale of n20 and n02).
+double shapeGap(const ImageEllipse &a, const ImageEllipse &b) {
+  const double scale = std::sqrt(std::fabs(b.n20 * b.n02));
+  return std::max({std::fabs(a.n20 / b.n20 - 1), std::fabs(a.n02 / b.n02 - 1), std::fabs(a.n11 - b.n11) / scale});
 }
 
 /// Distance in pixels from p to the ellipse of moments Σ centred at c, to first order.
@@ -204,6 +213,20 @@ class EllipseTracker : public PrimitiveTracker {
       ++restarts_;
       startAt(I, *refined.ellipse, "restart failed", 1);
       measurement_ = refined;
+    }
+    if (!resample && arc_.whole() && shapeGap(*measurement_.ellipse, predicted) > kRetryShapeFraction) {
+      // Far from the predicted shape: the sites of a faint limb may have
+      // followed the shading inside it (and a shape taken into the motion
+      // filter would carry its change on into the next prediction). Search
+      // again from the prediction; keep what agrees better with it, and let
+      // the gate judge that.
+      const ImageMeasurement first = measurement_;
+      const double first_gap = shapeGap(*first.ellipse, predicted);
+      ++restarts_;
+      RangeFor range(me_, guide.range);
+      startAt(I, predicted, "restart failed", guide.range);
+      measure(I);
+      if (shapeGap(*measurement_.ellipse, predicted) > first_gap) measurement_ = first;
     }
     judge(ellipse_->numberOfSignal(), arc_.fraction * 360.0 / settings_.ellipse_sample_step);
   }
