@@ -4,7 +4,8 @@ include(GoogleTest)
 file(GLOB PRIMSERVO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
 foreach(source ${PRIMSERVO_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+  # support_unique_tmpdir.cpp: a temp folder of its own for every test process.
+  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/cpp/support_unique_tmpdir.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
   target_link_libraries(${name} PRIVATE primservo_app ${VISP_LIBRARIES} GTest::gtest GTest::gtest_main)  # tests read and write images
   target_compile_definitions(${name} PRIVATE

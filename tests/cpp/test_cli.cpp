@@ -70,7 +70,7 @@ TEST(Cli, BadTaskFilesGiveOneLineAndExitTwo) {
   };
   for (const auto &c : cases) {
     const std::string path = writeTask(std::string("bad_") + c.name, c.yaml);
-    for (const std::string command : {"linkage " + path, "simulate " + path + " --out " + ::testing::TempDir() + "o"}) {
+    for (const std::string &command : {"linkage " + path, "simulate " + path + " --out " + ::testing::TempDir() + "o"}) {
       const auto r = runPrimservo(command);
       EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
       EXPECT_EQ(lineCount(r.err), 1u) << c.name << ": " << r.err;
