@@ -122,7 +122,7 @@ def test_separately_started_dask_scheduler_and_worker(tmp_path, primservo_exe):
 
 
 def test_ctrl_c_stops_cleanly_keeps_results_and_resumes(tmp_path, primservo_exe):
-    spec = small_spec(tmp_path, runs=24, iterations=40)
+    spec = small_spec(tmp_path, runs=40, iterations=40)
     out = tmp_path / "study"
     cmd = HARNESS + ["sweep", str(spec), "--out", str(out), "--workers", "1", "--primservo", str(primservo_exe)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -137,7 +137,7 @@ def test_ctrl_c_stops_cleanly_keeps_results_and_resumes(tmp_path, primservo_exe)
     assert proc.returncode == 130, stderr
     assert "interrupted" in stderr and "resume" in stderr and "Traceback" not in stderr
     done = len(list(out.glob("runs/*/result.json")))
-    assert 2 <= done < 24
+    assert 2 <= done < 40
     assert len(rows(out)) == done                              # the tables of what finished
     started = len(list(out.glob("runs/*/task.yaml")))
     assert started <= done + 1                                 # no new run after Ctrl-C (at most the one in flight)
@@ -151,7 +151,7 @@ def test_ctrl_c_stops_cleanly_keeps_results_and_resumes(tmp_path, primservo_exe)
     # what ran, one line on stderr even with --quiet (a copied checkout may run another): the
     # spec's default runner is the Python module in process, named by its folder
     assert f"sweep: running primservo in process, module {REPO / 'python' / 'primservo'}\n" in res.stderr
-    assert len(rows(out)) == 24
+    assert len(rows(out)) == 40
     assert all(p.stat().st_mtime_ns == m for p, m in stamps.items())
 
 
@@ -183,7 +183,9 @@ def test_runner_and_mode_are_used_or_refused(tmp_path, primservo_exe):
 
 def test_ctrl_c_at_a_terminal_reaches_the_workers_too_and_stays_quiet(tmp_path, primservo_exe):
     # A terminal sends SIGINT to the whole process group: the workers must leave it to the sweep.
-    spec = small_spec(tmp_path, runs=12, iterations=40)
+    # Enough runs that a Ctrl-C after the first two finished cannot come after the last one
+    # (the workers write each result as they finish it, whatever the client has heard yet).
+    spec = small_spec(tmp_path, runs=48, iterations=40)
     out = tmp_path / "study"
     proc = subprocess.Popen(HARNESS + ["sweep", str(spec), "--out", str(out), "--workers", "2", "--primservo",
                                        str(primservo_exe)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -198,4 +200,4 @@ def test_ctrl_c_at_a_terminal_reaches_the_workers_too_and_stays_quiet(tmp_path, 
             proc.wait(timeout=10)
     assert proc.returncode == 130 and "interrupted" in stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
-    assert len(rows(out)) == len(list(out.glob("runs/*/result.json"))) < 12
+    assert len(rows(out)) == len(list(out.glob("runs/*/result.json"))) < 48
