@@ -61,9 +61,15 @@ void drawSeed(vpImage<vpRGBa> &I, const TrackerSeed &seed) {
 /// One event of the run, with both numberings: the file's (frame) and the log row's (iteration).
 nlohmann::json event(long frame, int iteration) { return {{"frame", frame}, {"iteration", iteration}}; }
 
+/// Where a lost primitive is looked for: where its motion goes on, or where it
+/// was last seen (a hand-held camera stops and turns back: the constant-velocity
+/// prediction then runs away from the object, more every frame).
+enum class LostReference { predicted, last_seen };
+
 /// What points detection at the primitive: the task's near points and region
-/// at the start; after a loss the motion filter's prediction and its gate.
-DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, bool after_loss) {
+/// at the start; after a loss the reference and the gate around it.
+DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, bool after_loss,
+                      LostReference reference = LostReference::predicted) {
   DetectionHint hint;
   hint.cam = task.camera.pinhole();
   if (const auto &init = initOf(task.scene[p])) {
@@ -71,10 +77,17 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, b
     hint.roi = init->roi;
   }
   if (after_loss) {
-    hint.predicted = session.predicted(p);
-    // The gate widens with the prediction's uncertainty, which grows every frame
-    // without a measurement, up to twice its width.
-    hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);
+    if (reference == LostReference::predicted) {
+      hint.predicted = session.predicted(p);
+      // The gate widens with the prediction's uncertainty, which grows every frame
+      // without a measurement, up to twice its width.
+      hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);
+    } else {
+      // Back where it was last seen: as close as the gate's floor (a parallel
+      // edge 40-80 px away is another object, not the one that left the view).
+      hint.predicted = session.lastTracked(p);
+      hint.gate_px = task.tracker.max_jump_px;
+    }
   }
   return hint;
 }
@@ -131,7 +144,14 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
       description = "from the task's init points";
     } else {
       try {
-        seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, redetect)));
+        try {
+          seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, redetect)));
+        } catch (const DetectionFailed &) {
+          if (!redetect) throw;
+          seeds_.push_back(detector.detect(task_.scene[p], description, record,
+                                           hintFor(task_, p, session_, redetect, LostReference::last_seen)));
+          record["near"] = "last_seen";
+        }
       } catch (const DetectionFailed &e) {
         throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task_.scene[p]) +
                            (redetect ? ": re-detection failed: " : ": automatic detection failed: ") + e.what());

@@ -48,6 +48,8 @@ class ServoSession {
   void coast();
   /// The measurement expected in the next frame (nothing before the first one).
   std::optional<ImageMeasurement> predicted(size_t primitive) const { return motion_.at(primitive).predicted(); }
+  /// The last measurement of the primitive that was accepted (before any loss), aligned to its motion model.
+  const ImageMeasurement &lastTracked(size_t primitive) const { return measured_.at(primitive); }
   /// Standard deviation of the primitive's predicted position, pixels.
   double predictionSigmaPx(size_t primitive) const { return motion_.at(primitive).positionSigmaPx(); }
   size_t primitiveCount() const { return trackers_.size(); }

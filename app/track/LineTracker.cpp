@@ -81,6 +81,9 @@ class LinesTracker : public PrimitiveTracker {
           guide.predicted && guide.predicted->lines.size() == count_ ? guide.predicted->lines[k] : before.lines[k];
       vpImagePoint a, b;
       lines_[k]->getExtremities(a, b);
+      // The prediction out of view is a loss even when the line was in view
+      // before: searching around the old place then takes the next edge with
+      // its contrast (a parallel bar) for a line that left.
       auto segment = projectOnLine(cam_, predicted, a, b);
       if (!clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) ||
           vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
@@ -88,17 +91,18 @@ class LinesTracker : public PrimitiveTracker {
       visible_px_[k] = vpImagePoint::distance(segment[0], segment[1]);
       // Where to search, in turn, until a fit holds: around the prediction;
       // around where the line was (the camera turned back: a constant-velocity
-      // prediction overshoots); around the prediction, as wide as allowed. The
-      // sites keep their contrast from frame to frame in all three (an edge of
-      // the opposite contrast is not taken for this one).
+      // prediction overshoots); around the prediction, as wide as allowed; the
+      // same with the contrast let change as much as a sudden change of motion
+      // blur changes it. The sites keep their contrast sign in all of them (an
+      // edge of the opposite contrast is not this one).
       const struct {
         const ImageLine *target;
         unsigned range;
-      } attempts[] = {{&predicted, guide.range},
-                      {&before.lines[k], std::max(guide.range, static_cast<unsigned>(settings_.range) * 2)},
-                      {&predicted, guide.retry_range}};
-      // The first search runs on the line itself; a later one starts again
-      // from the line as it was (one copy a frame: the first search mostly holds).
+        Contrast contrast;
+      } attempts[] = {{&predicted, guide.range, Contrast::steady},
+                      {&before.lines[k], std::max(guide.range, static_cast<unsigned>(settings_.range) * 2), Contrast::steady},
+                      {&predicted, guide.retry_range, Contrast::steady},
+                      {&predicted, guide.retry_range, Contrast::blur_changed}};
       const vpMeLine snapshot(*lines_[k]);
       std::string failure;
       bool held = false, first = true;
@@ -106,7 +110,7 @@ class LinesTracker : public PrimitiveTracker {
         if (!first) lines_[k] = std::make_unique<vpMeLine>(snapshot);
         first = false;
         try {
-          RangeFor range(me_, attempt.range);
+          RangeFor range(me_, attempt.range, attempt.contrast);
           if (lineGap(before.lines[k], *attempt.target, segment) > kReplacePx)
             moveSites(*lines_[k], before.lines[k], *attempt.target);
           lines_[k]->track(I);

@@ -35,15 +35,36 @@ double median(std::vector<double> values);
 /// median() without the copy: reorders `values`.
 double medianInPlace(std::vector<double> &values);
 
-/// The vpMe range for one search, restored when the search is over.
+/// How far a search may depart from a site's last contrast: vpMeSite keeps
+/// a candidate whose edge strength is within (1 - mu1, 1 + mu2) of the site's
+/// last one. ViSP's default (0.5, 0.5) holds while the blur stays the same; a
+/// camera that starts or stops moving fast blurs or sharpens an edge two to
+/// four times in one frame, so a last search allows that much.
+enum class Contrast { steady, blur_changed };
+constexpr double kBlurChangedMu1 = 0.8;  ///< down to a fifth of the last strength
+constexpr double kBlurChangedMu2 = 3.0;  ///< up to four times it
+
+/// The vpMe range (and contrast continuity) for one search, restored when the search is over.
 class RangeFor {
  public:
-  RangeFor(vpMe &me, unsigned range) : me_(me), saved_(me.getRange()) { me_.setRange(range); }
-  ~RangeFor() { me_.setRange(saved_); }
+  RangeFor(vpMe &me, unsigned range, Contrast contrast = Contrast::steady)
+      : me_(me), saved_(me.getRange()), mu1_(me.getMu1()), mu2_(me.getMu2()) {
+    me_.setRange(range);
+    if (contrast == Contrast::blur_changed) {
+      me_.setMu1(kBlurChangedMu1);
+      me_.setMu2(kBlurChangedMu2);
+    }
+  }
+  ~RangeFor() {
+    me_.setRange(saved_);
+    me_.setMu1(mu1_);
+    me_.setMu2(mu2_);
+  }
 
  private:
   vpMe &me_;
   unsigned saved_;
+  double mu1_, mu2_;
 };
 
 std::unique_ptr<PrimitiveTracker> makeLinesTracker(size_t count, const TrackerSpec &settings,

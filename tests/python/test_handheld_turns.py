@@ -1,0 +1,82 @@
+"""`primservo run` with its DEFAULT settings where a hand-held camera starts fast, turns back
+and loses the object (issue 8, points 1 and 4). Two harness specs
+(python/primservo_harness/specs/):
+
+- handheld_cylinder_turn_back.yaml: the image jumps 21-25 px in frame 1 from a sharp, still
+  frame 0 (motion blur of 7 px appears at once, and an edge's strength falls to under half of
+  what ViSP's moving edges expect of it); a limb leaves the view at frame 7 and the camera
+  turns back, so that from frame 8 the constant-velocity prediction runs away from the
+  cylinder while the cylinder is back where it was last seen.
+- handheld_line_leaves.yaml: the tracked edge leaves the view for good beside a parallel bar
+  of the same contrast, which stays in view: re-detection must not take the bar for it."""
+import json
+import math
+
+import pytest
+
+from conftest import REPO
+from primservo_harness import logs as L
+
+SPECS = REPO / "python" / "primservo_harness" / "specs"
+
+
+@pytest.fixture(scope="module")
+def sequences(tmp_path_factory):
+    from primservo_harness.generate import generate
+    base = tmp_path_factory.mktemp("turns")
+    return {n: generate(SPECS / f"handheld_{n}.yaml", base / n, workers=2)["out"]
+            for n in ("cylinder_turn_back", "line_leaves")}
+
+
+def run(exe, seq, out):
+    import subprocess
+    proc = subprocess.run([str(exe), "run", str(seq / "task.yaml"), "--images", str(seq / "image.%04d.png"),
+                           "--out", str(out)], capture_output=True, text=True, timeout=120)
+    log = L.read_run(out)
+    truth = L.read_log_csv(seq / "ground_truth.csv")
+    summary = json.loads((out / "summary.json").read_text())
+    return proc, log, truth, summary
+
+
+def line_errors(log, truth, i, k, px=480):
+    """Line k's |Δρ| (px) and |Δθ| (degrees) at log row i."""
+    names = ("rho", "theta") if "rho" in truth else (f"rho{k + 1}", f"theta{k + 1}")
+    d_rho = abs(log.col(f"s_{2 * k}")[i] - truth[names[0]][i]) * px
+    d_theta = abs(math.remainder(log.col(f"s_{2 * k + 1}")[i] - truth[names[1]][i], math.pi))
+    return d_rho, math.degrees(d_theta)
+
+
+def test_a_fast_start_from_rest_is_followed_and_a_turn_back_is_found_where_it_was_last_seen(
+        primservo_exe, sequences, tmp_path):
+    proc, log, truth, summary = run(primservo_exe, sequences["cylinder_turn_back"], tmp_path / "run")
+    assert proc.returncode == 0, proc.stderr
+    tracked = log.col("tracked")
+    # Frames 1-6 move 21-25 px each, the first one out of a sharp frame: all tracked.
+    assert all(tracked[i] == 1 for i in range(7)), proc.stderr
+    # Frame 7: a limb is out of the image, the one loss of the run.
+    assert [e["frame"] for e in summary["losses"]] == [7], summary["losses"]
+    # Back in view from frame 8 (its right limb 8 px from the border): re-detected by frame 9,
+    # on the cylinder, and tracked to the end.
+    assert [e["frame"] for e in summary["reinitialised_frames"]][:1] in ([8], [9]), summary["reinitialised_frames"]
+    for i in range(9, len(log)):
+        assert tracked[i] == 1, f"frame {i} untracked"
+        for k in (0, 1):
+            d_rho, d_theta = line_errors(log, truth, i, k)
+            assert d_rho < 2.0 and d_theta < 1.0, (i, k, d_rho, d_theta)
+
+
+def test_an_edge_that_leaves_beside_a_parallel_bar_is_not_re_detected_on_the_bar(primservo_exe, sequences, tmp_path):
+    proc, log, truth, summary = run(primservo_exe, sequences["line_leaves"], tmp_path / "run")
+    tracked = log.col("tracked")
+    visible = truth["visible"]
+    # While the edge is (mostly) in view it is tracked; no tracked row is on anything else.
+    on_edge = [i for i in range(len(log)) if tracked[i] == 1]
+    assert len(on_edge) >= 30, proc.stderr
+    for i in on_edge:
+        d_rho, d_theta = line_errors(log, truth, i, 0)
+        assert d_rho < 1.0 and d_theta < 0.5, (i, d_rho, d_theta, proc.stderr)
+    # Gone for good from frame 33: nothing is tracked there (the bar, 35 px from where the
+    # edge was last seen, is refused), and the run says the loss was not recovered.
+    gone = [i for i in range(len(log)) if visible[i] == 0]
+    assert gone and all(tracked[i] == 0 for i in gone)
+    assert "not recovered" in proc.stderr and proc.returncode == 3, proc.returncode
