@@ -30,7 +30,8 @@ from .runner import HarnessError, find_primservo, run_primservo
 REPO = Path(__file__).resolve().parents[2]
 SPECS = Path(__file__).resolve().parent / "specs"
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
-REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1")]
+REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
+        ("real-circle", "real_circle", "mire-2")]
 HANDHELD = ["line", "cylinder", "sphere"]
 
 
