@@ -20,7 +20,7 @@ constexpr double kInitialRatePx[2] = {20.0, 2.0};       // px / frame
 constexpr double kInitialRateDeg[2] = {3.0, 0.5};
 constexpr double kInitialRateMoment[2] = {0.05, 0.01};
 constexpr double kRangeSigmas = 2.5;   // the search covers this many standard deviations of the prediction
-constexpr double kMomentGateFloor = 0.5;  // relative change of a moment always accepted
+constexpr double kMomentGateFloor = 0.5;  // a moment may halve or double (relative to the larger of the two)
 
 }  // namespace
 
@@ -123,8 +123,12 @@ void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) c
       case Kind::Position: floor = settings_.max_jump_px / cam_.get_px(), shown_scale = cam_.get_px(), unit = " px"; break;
       case Kind::Angle: floor = vpMath::rad(settings_.max_jump_deg), shown_scale = 180 / M_PI, unit = " deg"; break;
       case Kind::Moment:
-        // Relative; n11 (0 for a circle) at the scale of n20 and n02 beside it (ellipse: xc yc n20 n11 n02).
-        floor = kMomentGateFloor * (i == 3 ? std::sqrt(std::fabs(p[2] * p[4])) : std::fabs(p[i]));
+        // Relative to the larger of prediction and measurement: a size may halve or
+        // double (a shape change the filter carried on, after one blurred frame,
+        // must not make the true shape fail); n11 (0 for a circle) at the scale of
+        // n20 and n02 beside it (ellipse: xc yc n20 n11 n02).
+        floor = kMomentGateFloor * (i == 3 ? std::sqrt(std::max(std::fabs(p[2] * p[4]), std::fabs(z[2] * z[4])))
+                                           : std::max(std::fabs(p[i]), std::fabs(z[i])));
         break;
     }
     const double limit = std::max(floor, settings_.gate_sigma * sigma[i]);

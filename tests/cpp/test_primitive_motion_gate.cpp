@@ -1,0 +1,63 @@
+// The innovation gate of app/track/PrimitiveMotion.cpp on an ellipse's
+// moments: a size may halve or double from one frame to the next (after one
+// blurred frame the filter carries its shape change on, and the true shape
+// of the next frame must not be refused); beyond that, or with the centre
+// far off, the measurement is another object.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <visp3/core/vpCameraParameters.h>
+
+#include "PrimitiveMotion.h"
+#include "Task.h"
+#include "Tracking.h"
+
+namespace primservo {
+namespace {
+
+const vpCameraParameters kCamera(480, 480, 192, 144);
+
+ImageMeasurement circle(double xc, double yc, double radius_px) {
+  const double n = std::pow(radius_px / kCamera.get_px(), 2) / 4;  // n20 = n02 = r² / 4
+  return {{}, ImageEllipse{xc, yc, n, 0, n}, {}};
+}
+
+/// A motion model that has seen a still circle (radius 24 px) for five frames.
+PrimitiveMotion stillCircle() {
+  PrimitiveMotion motion(TrackerSpec{}, kCamera, 0.04, false);
+  motion.restart(circle(0.3, 0, 24));
+  for (int k = 0; k < 4; ++k) motion.update(circle(0.3, 0, 24));
+  return motion;
+}
+
+ImageMeasurement scaled(double n20_factor, double n02_factor, double du_px = 0) {
+  ImageMeasurement m = circle(0.3 + du_px / kCamera.get_px(), 0, 24);
+  m.ellipse->n20 *= n20_factor;
+  m.ellipse->n02 *= n02_factor;
+  return m;
+}
+
+TEST(PrimitiveMotionGate, AMomentMayHalveOrDouble) {
+  const PrimitiveMotion motion = stillCircle();
+  EXPECT_NO_THROW(motion.gate(scaled(1, 1), "tracker"));
+  EXPECT_NO_THROW(motion.gate(scaled(1.7, 1), "tracker"));  // was refused at 1.5 times the prediction
+  EXPECT_NO_THROW(motion.gate(scaled(1, 1.9), "tracker"));
+  EXPECT_NO_THROW(motion.gate(scaled(0.55, 1), "tracker"));
+}
+
+TEST(PrimitiveMotionGate, MoreThanThatOrACentreFarOffIsAnotherObject) {
+  const PrimitiveMotion motion = stillCircle();
+  EXPECT_THROW(motion.gate(scaled(2.5, 1), "tracker"), TrackingLost);
+  EXPECT_THROW(motion.gate(scaled(1, 0.4), "tracker"), TrackingLost);
+  EXPECT_THROW(motion.gate(scaled(1, 1, 40), "tracker"), TrackingLost);
+  try {
+    motion.gate(scaled(2.5, 1), "tracker");
+  } catch (const TrackingLost &lost) {
+    EXPECT_NE(std::string(lost.what()).find("n20"), std::string::npos) << lost.what();
+  }
+}
+
+}  // namespace
+}  // namespace primservo
