@@ -82,7 +82,7 @@ class SphereKind : public PrimitiveKind {
   }
   bool simulated() const override { return true; }
   std::unique_ptr<PrimitiveTracker> tracker(const TrackerSpec &settings, const vpCameraParameters &cam) const override {
-    return makeEllipseTracker(settings, cam);
+    return makeEllipseTracker(settings, cam, EllipseModel::sphere);
   }
   TrackerSeed seedFromGeometry(const Primitive &p, const vpHomogeneousMatrix &cMo, const vpCameraParameters &cam,
                                unsigned width, unsigned height) const override {

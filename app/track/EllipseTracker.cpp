@@ -14,6 +14,7 @@
 
 #include "EllipseArcSearch.h"
 #include "ImageGeometry.h"
+#include "SphereImageFit.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
 
@@ -130,7 +131,8 @@ std::vector<ArcSample> contourSamples(const PixelEllipse &e, int count) {
 
 class EllipseTracker : public PrimitiveTracker {
  public:
-  EllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam) : settings_(settings), cam_(cam) {
+  EllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam, EllipseModel model)
+      : settings_(settings), cam_(cam), model_(model) {
     // In 3.5.0 the ellipse's sample step is an angle in degrees.
     configureMe(me_, settings, settings.ellipse_sample_step);
   }
@@ -295,13 +297,22 @@ class EllipseTracker : public PrimitiveTracker {
           edgesAlongNormals(I, contourSamples(toPixels(cam_, around), kDenseSamples), kDenseSearchPx, kDenseMargin);
       if (dense.size() <= edges.size() / 2) break;
       edges = std::move(dense);
-      const auto refit = fitEllipse(edges, cam_);
+      const auto refit = fitCut(edges, around);
       if (!refit) break;
       const double moved = cam_.get_px() * std::hypot(refit->xc - around.xc, refit->yc - around.yc);
       around = *refit;
       if (moved < kDenseSettledPx) break;
     }
     return edges;
+  }
+
+  /// The ellipse through the edges of a cut contour: OpenCV's general fit,
+  /// or for a sphere its three-parameter image (the cone tangent to it),
+  /// started from `start` (SphereImageFit.h: on half an arc or less the
+  /// general fit's width along the cut is free to drift).
+  std::optional<ImageEllipse> fitCut(const std::vector<vpImagePoint> &edges, const ImageEllipse &start) const {
+    if (model_ == EllipseModel::sphere) return fitSphereImage(edges, cam_, start);
+    return fitEllipse(edges, cam_, EllipseSolver::opencv);
   }
 
   /// The arc in view searched site by site, the ellipse fitted to the edges
@@ -323,10 +334,10 @@ class EllipseTracker : public PrimitiveTracker {
       RangeFor range(me_, guide.retry_range);
       found = searchArc(I, me_, samples, kBorderMargin);
     }
-    auto fitted = found.edges.size() >= kMinSites ? fitEllipse(found.edges, cam_) : std::nullopt;
+    auto fitted = found.edges.size() >= kMinSites ? fitCut(found.edges, predicted) : std::nullopt;
     if (fitted) {
       found.edges = edgesOfCutEllipse(I, *fitted, std::move(found.edges));
-      fitted = fitEllipse(found.edges, cam_);
+      fitted = fitCut(found.edges, *fitted);
     }
     if (!fitted)
       throw TrackingLost("ellipse: no ellipse fits the " + std::to_string(found.edges.size()) + " edges of the " +
@@ -379,8 +390,7 @@ class EllipseTracker : public PrimitiveTracker {
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
     // A whole contour is well conditioned: the normal equations do, cheaper than OpenCV's SVD.
-    const auto fitted =
-        fitEllipse(edges, cam_, arc_.whole() ? EllipseSolver::normal_equations : EllipseSolver::opencv);
+    const auto fitted = arc_.whole() ? fitEllipse(edges, cam_, EllipseSolver::normal_equations) : fitCut(edges, tracked);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
     auto &distances = distances_;
     distances.clear();
@@ -395,6 +405,7 @@ class EllipseTracker : public PrimitiveTracker {
 
   TrackerSpec settings_;
   vpCameraParameters cam_;
+  EllipseModel model_;
   vpMe me_;
   ImageMeasurement measurement_;
   std::unique_ptr<vpMeEllipse> ellipse_;
@@ -410,8 +421,9 @@ class EllipseTracker : public PrimitiveTracker {
 
 }  // namespace
 
-std::unique_ptr<PrimitiveTracker> makeEllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam) {
-  return std::make_unique<EllipseTracker>(settings, cam);
+std::unique_ptr<PrimitiveTracker> makeEllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam,
+                                                     EllipseModel model) {
+  return std::make_unique<EllipseTracker>(settings, cam, model);
 }
 
 }  // namespace primservo

@@ -69,6 +69,9 @@ class RangeFor {
 
 std::unique_ptr<PrimitiveTracker> makeLinesTracker(size_t count, const TrackerSpec &settings,
                                                    const vpCameraParameters &cam);
-std::unique_ptr<PrimitiveTracker> makeEllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam);
+/// What an ellipse tracker knows of its contour's shape: any ellipse, or a sphere's image (three parameters).
+enum class EllipseModel { general, sphere };
+std::unique_ptr<PrimitiveTracker> makeEllipseTracker(const TrackerSpec &settings, const vpCameraParameters &cam,
+                                                     EllipseModel model = EllipseModel::general);
 
 }  // namespace primservo
