@@ -35,7 +35,7 @@ def _check(a):
 def _reference(a):
     from .realref import make_reference, read_frames
     from .taskfile import load_task
-    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out)
+    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out, dark=a.dark)
     print(f"{a.out}: {len(rows)} frames ({rows[0]['frame']}-{rows[-1]['frame']})")
     return 0
 
@@ -132,6 +132,8 @@ def build_parser():
     r.add_argument("--out", required=True, help="CSV to write")
     r.add_argument("--first", type=int, default=None)
     r.add_argument("--last", type=int, default=None)
+    r.add_argument("--dark", action="store_true",
+                   help="the line is the side of a dark object on a light one (default: of a bright object)")
     r.set_defaults(func=_reference)
 
     m = sub.add_parser("compare-trackers", help="primservo run (defaults) against bare ViSP moving edges on fast footage")

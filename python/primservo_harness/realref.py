@@ -13,6 +13,11 @@ grey levels on the two sides, :func:`refine_along_normals`). Then:
   longest straight run of the contour, written as the task's features ``rho, theta``
   (normalised, x cos θ + y sin θ = ρ, θ on the branch of the init) and in pixels
   (``rho_px, theta_deg``), with ``visible_px`` the fitted segment's length in the image;
+- with ``dark`` (``reference --dark``), a line that is the side of a dark object on a light
+  one (a dark square on a box, ViSP-images/mire-2): the dark component along the previous
+  frame's line, thresholded by Otsu's level of the pixels within ``LOCAL_PX`` of it (the
+  frame's global level moves with what else it shows), and the straight run of its contour
+  within ``NEAR_PX`` of that line (not the square's next side);
 - an ellipse (``type: ellipse``): ``cv2.fitEllipse`` of the refined points, written as the
   task's features ``x, y, n20, n11, n02`` (ViSP's vpFeatureEllipse: centre and centred
   second moments over the area, normalised) and in pixels (``u, v, a, b, angle_deg``), with
@@ -28,17 +33,27 @@ import numpy as np
 
 BORDER = 3          # px: contour points this close to the border are the border's
 PROFILE_HALF = 7    # px sampled on each side of a contour point along its normal
+NEAR_PX = 15        # px: a dark object's line is looked for this near the previous frame's (it moves up to 10 px a frame)
+NEAR_BEYOND_PX = 30 # px: and this far beyond its ends
+LOCAL_PX = 20       # px: and its threshold is Otsu's of the pixels this near that line
 
 
 class ReferenceFitError(ValueError):
     """A frame where the reference cannot be made (no object, too few points)."""
 
 
-def segment(img, seed_mask=None, previous=None):
-    """Bright component of the Otsu-thresholded frame: the one that ``seed_mask`` (bool image,
-    e.g. around the init points) touches most, else the one overlapping ``previous`` most."""
+def segment(img, seed_mask=None, previous=None, dark=False, local=None):
+    """Bright (``dark``: dark) component of the Otsu-thresholded frame: the one that
+    ``seed_mask`` (bool image, e.g. around the init points) touches most, else the one
+    overlapping ``previous`` most. ``local`` (bool image): Otsu's level from those pixels
+    only (the two sides of an edge, whatever else the frame shows)."""
     smooth = cv2.GaussianBlur(img, (0, 0), 1.0)
-    _, bw = cv2.threshold(smooth, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    mode = cv2.THRESH_BINARY_INV if dark else cv2.THRESH_BINARY
+    if local is not None:
+        level, _ = cv2.threshold(smooth[local].reshape(-1, 1), 0, 255, mode + cv2.THRESH_OTSU)
+        _, bw = cv2.threshold(smooth, level, 255, mode)
+    else:
+        _, bw = cv2.threshold(smooth, 0, 255, mode + cv2.THRESH_OTSU)
     n, labels = cv2.connectedComponents(bw)
     ref = seed_mask if seed_mask is not None else previous
     if ref is None:
@@ -114,19 +129,33 @@ def straight_run(pts, tol=1.5):
     return pts[best]
 
 
-def fit_line(img, mask):
-    """(point, unit direction, length) in pixels of the straight edge of the mask."""
-    pts = straight_run(contour_points(mask))
+def fit_line(img, mask, near=None, dark=False):
+    """(point, unit direction, (lo, hi)) in pixels of the straight edge of the mask (its
+    extent along the direction from the point: lo … hi): its
+    longest, or with ``near`` = (point, direction) the one on the contour within ``NEAR_PX``
+    of that line (a dark square's side, not the next one). ``dark``: the mask is the dark side."""
+    pts = contour_points(mask)
+    if near is not None:
+        p0, d0, lo, hi = near
+        d0 = np.asarray(d0, float) / np.hypot(*d0)
+        n0 = np.array([-d0[1], d0[0]])
+        along = (pts - p0) @ d0
+        pts = pts[(np.abs((pts - p0) @ n0) < NEAR_PX) & (along > lo - NEAR_BEYOND_PX) & (along < hi + NEAR_BEYOND_PX)]
+        if len(pts) < 10:
+            raise ReferenceFitError("no contour near the previous line")
+    pts = straight_run(pts)
     vx, vy, x0, y0 = cv2.fitLine(pts.astype(np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
     d = np.array([vx, vy], float)
     n = _line_normal_towards_dark(mask, np.array([x0, y0]), np.array([-d[1], d[0]]))
+    if dark:
+        n = -n  # out of a dark mask is towards the bright side
     refined = refine_along_normals(img, pts, np.repeat(n[None], len(pts), 0))
     if len(refined) < 10:
         raise ReferenceFitError("too few sub-pixel edge points on the line")
     vx, vy, x0, y0 = cv2.fitLine(refined.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
     d = np.array([vx, vy], float)
     along = (refined - [x0, y0]) @ d
-    return np.array([x0, y0], float), d, float(along.max() - along.min())
+    return np.array([x0, y0], float), d, (float(along.min()), float(along.max()))
 
 
 def fit_ellipse(img, mask):
@@ -193,21 +222,48 @@ def seed_mask(shape, init, kind):
     return m.astype(bool)
 
 
-def make_reference(task, frames, out_csv):
+def _band(shape, ends, half_width):
+    """Pixels within ``half_width`` of the segment ``ends``."""
+    m = np.zeros(shape, np.uint8)
+    a, b = (tuple(int(round(c)) for c in e) for e in ends)
+    cv2.line(m, a, b, 1, thickness=2 * half_width + 1)
+    return m.astype(bool)
+
+
+def make_reference(task, frames, out_csv, dark=False):
     """Write the reference CSV of a sequence (``frames``: [(number, grey image)]) for the
-    task's only primitive (a line or an ellipse with init points); returns the rows."""
+    task's only primitive (a line or an ellipse with init points); returns the rows.
+    ``dark``: the object is the dark side of the edge (a line only: a dark square's side,
+    followed from frame to frame near where it was)."""
+    if dark and task.raw["scene"][0]["type"] != "line":
+        raise ReferenceFitError("--dark is for a line (the side of a dark object)")
     prim = task.raw["scene"][0]
     kind = prim["type"]
     if kind not in ("line", "ellipse") or not isinstance(prim.get("init"), list):
         raise ReferenceFitError("the task's scene[0] must be a line or an ellipse with init points")
     cam = task.camera
-    rows, previous, theta_ref = [], None, None
+    rows, previous, theta_ref, near = [], None, None, None
+    if dark:
+        a, b = np.asarray(prim["init"], float)
+        near = (a, b - a, 0.0, float(np.hypot(*(b - a))))
     for k, (number, img) in enumerate(frames):
         h, w = img.shape
-        mask = segment(img, seed_mask(img.shape, prim["init"], kind) if k == 0 else None, previous)
+        if dark and k > 0:
+            # The dark object's component is the one along the previous frame's line: another
+            # dark region joined to it (a dark poster above a dark square) may overlap more of
+            # the previous mask than the square itself does.
+            p0, d0, lo, hi = near
+            ends = [p0 + lo * d0, p0 + hi * d0]
+            band = _band(img.shape, ends, LOCAL_PX)
+            mask = segment(img, band, None, dark, local=band)
+        else:
+            mask = segment(img, seed_mask(img.shape, prim["init"], kind) if k == 0 else None, previous, dark)
         previous = mask
         if kind == "line":
-            p, d, length = fit_line(img, mask)
+            p, d, (lo, hi) = fit_line(img, mask, near, dark)
+            length = hi - lo
+            if dark:
+                near = (p, d, lo, hi)
             if theta_ref is None:
                 a, b = np.asarray(prim["init"], float)
                 theta_ref = line_features(a, b - a, cam)[1]

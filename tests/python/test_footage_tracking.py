@@ -20,13 +20,18 @@ from primservo_harness import taskfile as tf
 
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50),
-        "circle": ("real_circle", "mire-2", 501)}
+        "circle": ("real_circle", "mire-2", 501), "square_edge": ("real_square_edge", "mire-2", 501)}
+DARK = {"square_edge"}  # its reference follows the dark side of the edge (`reference --dark`)
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
 # Hand-held frames: the accuracy holds on the median frame; the worst frame (fast
 # motion, 0.3 of a frame of motion blur; a limb whose inside is shaded) is off by up to
 # these, measured with the blurred-edge refinement of lines (README, "Fast footage"): the
 # line 0.36 px / 0.24°, the cylinder 1.50 px / 0.86°, the sphere 1.36 px (before it: 1.98 px
 # / 0.71° and 2.81 px / 1.43°).
+# The square's side in mire-2 is at times 75-90 px long between its corners: one frame of
+# 501 (237) is 0.58 px / 0.71° off the reference, a one-frame blip of the tracker's angle
+# (the reference is smooth there); the median frame is within 0.1 px.
+TOL_REAL_WORST = {"square_edge": {"line_px": 0.75, "line_deg": 1.0}}
 TOL_HANDHELD_WORST = {
     "line": {"line_px": 0.5, "line_deg": 0.3, "mu_rel": 0.08},
     "cylinder": {"line_px": 2.0, "line_deg": 1.0, "mu_rel": 0.08},
@@ -95,8 +100,9 @@ def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_pat
     need_visp_images(sub)
     task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
     res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / sub / "image.%04d.pgm",
-                           REPO / "data" / "reference" / f"{task_name}.csv", tol=TOL)
+                           REPO / "data" / "reference" / f"{task_name}.csv", tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
     assert_every_frame_tracked(res, run_dir, frames)
+    assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
 
 
 @pytest.mark.parametrize("kind", sorted(REAL))
@@ -105,7 +111,8 @@ def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
     task = tf.load_task(REPO / "data" / "tasks" / f"{task_name}.yaml")
-    rows = realref.make_reference(task, realref.read_frames(str(VISP_IMAGES / sub / "image.%04d.pgm")), tmp_path / "r.csv")
+    rows = realref.make_reference(task, realref.read_frames(str(VISP_IMAGES / sub / "image.%04d.pgm")), tmp_path / "r.csv",
+                                  dark=kind in DARK)
     shipped = L.read_log_csv(REPO / "data" / "reference" / f"{task_name}.csv")
     assert len(rows) == frames and list(shipped["frame"].astype(int)) == list(range(1, frames + 1))
     for key in task.feature_names():

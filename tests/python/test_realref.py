@@ -88,3 +88,26 @@ def test_no_bright_object_at_the_init_is_an_error(tmp_path):
     img = render([board(EDGE["point"], 0.6)])
     with pytest.raises(R.ReferenceFitError, match="no bright component"):
         R.make_reference(line_task([[350, 240], [355, 250]]), [(1, img)], tmp_path / "ref.csv")
+
+
+def test_dark_line_reference_follows_a_dark_squares_side_on_a_light_box(tmp_path):
+    """``reference --dark``: the line is the side of a dark board (grey 30) lying on a light
+    one (200), on the dark background; followed across three frames as it moves."""
+    line = tf._normalise_primitive({"type": "line", "point": [0, 0, -0.01], "direction": EDGE["direction"]}, 0)
+    light = {"type": "board", "edge": {"point": [-0.3, 0, 0], "direction": EDGE["direction"]}, "across": [1, 0, 0],
+             "size": [1.0, 0.8], "grey": 200}
+    dark = {"type": "board", "edge": {"point": [0, 0, -0.01], "direction": EDGE["direction"]}, "across": [1, 0, 0],
+            "size": [1.0, 0.2], "grey": 30}
+    poses = [(0, 0, 1, 0, 0, 0), (0.02, 0, 1, 0, 0, 0), (0.04, 0.01, 1.05, 0, 0, 0)]
+    frames = [(k + 1, render([light, dark], pose=pose, frame=k)) for k, pose in enumerate(poses)]
+    rho0, th0 = S.scene_features([line], se3.pose_to_matrix(poses[0]))
+    task = line_task(init_on_line(rho0, th0, (60, 200)))
+    rows = R.make_reference(task, frames, tmp_path / "ref.csv", dark=True)
+    for r, pose in zip(rows, poses):
+        rho, th = F.align_line(*S.scene_features([line], se3.pose_to_matrix(pose)), r["rho"], r["theta"])
+        assert abs(r["rho"] - rho) * CAM.px < 0.1
+        assert abs(np.degrees(r["theta"] - th)) < 0.05
+    with pytest.raises(R.ReferenceFitError):
+        R.make_reference(tf.task_from_dict({"camera": CAM.as_dict(), "scene": [
+            {"type": "ellipse", "init": [[10, 10], [20, 10], [20, 20], [10, 20], [15, 25]]}]}), frames,
+            tmp_path / "e.csv", dark=True)
