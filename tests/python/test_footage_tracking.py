@@ -26,8 +26,9 @@ TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu
 # Hand-held frames: the issue's accuracy holds on the median frame; the worst frame (fast
 # motion, 0.3 of a frame of motion blur; a limb whose inside is shaded) is off by up to
 # these, measured with the blurred-edge refinement of lines (README, "Fast footage"): the
-# line 0.36 px / 0.24°, the cylinder 1.50 px / 0.86°, the sphere 1.36 px (before it: 1.98 px
-# / 0.71° and 2.81 px / 1.43°).
+# line 0.36 px / 0.24°, the cylinder 1.50 px / 0.86° (before it: 1.98 px / 0.71° and 2.81 px
+# / 1.43°); the sphere 0.99 px, the issue's 1 px, since a sphere cut by the border is fitted
+# as a sphere (1.36 px before).
 # The square's side in mire-2 is at times 75-90 px long between its corners: one frame of
 # 501 (237) is 0.58 px / 0.71° off the reference, a one-frame blip of the tracker's angle
 # (the reference is smooth there); the median frame is within 0.1 px.
@@ -35,7 +36,7 @@ TOL_REAL_WORST = {"square_edge": {"line_px": 0.75, "line_deg": 1.0}}
 TOL_HANDHELD_WORST = {
     "line": {"line_px": 0.5, "line_deg": 0.3, "mu_rel": 0.08},
     "cylinder": {"line_px": 2.0, "line_deg": 1.0, "mu_rel": 0.08},
-    "sphere": {"sphere_px": 1.5, "ellipse_px": 1.5, "mu_rel": 0.08},
+    "sphere": {"sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.08},
 }
 
 
