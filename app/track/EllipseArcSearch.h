@@ -16,6 +16,10 @@
 
 namespace primservo {
 
+/// Which side of the contour is the brighter: +1 the inside (a white dot), −1
+/// the outside, 0 not known. An edge of the other sign is not this contour.
+using Polarity = int;
+
 /// A point of the predicted ellipse and its unit normal (u, v).
 struct ArcSample {
   vpImagePoint point;
@@ -33,11 +37,19 @@ struct ArcEdges {
 /// cannot see. For a fit on a cut arc, where the arc along the border is what
 /// fixes the centre.
 std::vector<vpImagePoint> edgesAlongNormals(const vpImage<unsigned char> &I, const std::vector<ArcSample> &samples,
-                                            int reach, double margin);
+                                            int reach, double margin, Polarity polarity = 0);
+
+/// The polarity of an ellipse in an image: the sign of the median grey-level
+/// step from 3 px outside to 3 px inside along the samples' normals (0 when
+/// the steps disagree or are under 10 grey levels).
+Polarity contourPolarity(const vpImage<unsigned char> &I, const std::vector<ArcSample> &samples);
 
 /// Searches every sample along its normal; samples closer than `margin` px to
 /// the image border are skipped (the masks would read outside the image).
+/// ViSP's search ignores the edge's sign: with a known `polarity` an edge of
+/// the other sign (the far side of a small dot, the border of what it lies on)
+/// is not taken.
 ArcEdges searchArc(const vpImage<unsigned char> &I, const vpMe &me, const std::vector<ArcSample> &samples,
-                   double margin);
+                   double margin, Polarity polarity = 0);
 
 }  // namespace primservo

@@ -35,6 +35,8 @@ constexpr double kDenseMargin = 2;             // px: an edge nearer the border 
 constexpr int kArcSamples = 360;
 constexpr double kSeedGapPx = 10.0;           // an initialised ellipse this far from its seed's centre took something else
 constexpr double kRetryShapeFraction = 0.2;    // a whole ellipse this far from its predicted moments is searched again
+constexpr double kStrayPx = 3, kStrayFraction = 0.5;  // a small ellipse's edge this far off its moved prediction is a stray
+constexpr double kSmallEllipsePx = 12;         // semi-axis under which vpMeEllipse fails (its sites crowd): site by site
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -155,7 +157,9 @@ class EllipseTracker : public PrimitiveTracker {
     }
     whole_ = true;
     measure(I);
+    if (minorSemiAxisPx(*measurement_.ellipse) < kSmallEllipsePx) settleSmall(I);
     arc_ = visibleArc(toPixels(cam_, *measurement_.ellipse), I.getWidth(), I.getHeight());
+    polarity_ = contourPolarity(I, contourSamples(toPixels(cam_, *measurement_.ellipse), 72));
     if (seed.has_ellipse && seed.ellipse_points.size() < 5) {
       // The moving edges must settle where the seed said: far from it, they
       // took something else (another contour, the image border).
@@ -174,7 +178,7 @@ class EllipseTracker : public PrimitiveTracker {
     if (arc_.fraction < kMinArcFraction)
       throw TrackingLost("ellipse: only " + std::to_string(static_cast<int>(100 * arc_.fraction)) +
                          " % of its contour in view");
-    if (arc_.fraction < kMinVisibleFraction) {
+    if (arc_.fraction < kMinVisibleFraction || minorSemiAxisPx(predicted) < kSmallEllipsePx) {
       trackShortArc(I, predicted, guide);
       return;
     }
@@ -294,7 +298,8 @@ class EllipseTracker : public PrimitiveTracker {
     ImageEllipse around = start;
     for (int pass = 0; pass < kDensePasses; ++pass) {
       std::vector<vpImagePoint> dense =
-          edgesAlongNormals(I, contourSamples(toPixels(cam_, around), kDenseSamples), kDenseSearchPx, kDenseMargin);
+          edgesAlongNormals(I, contourSamples(toPixels(cam_, around), kDenseSamples), kDenseSearchPx, kDenseMargin,
+                            polarityFor(around));
       if (dense.size() <= edges.size() / 2) break;
       edges = std::move(dense);
       const auto refit = fitCut(edges, around);
@@ -304,6 +309,48 @@ class EllipseTracker : public PrimitiveTracker {
       if (moved < kDenseSettledPx) break;
     }
     return edges;
+  }
+
+  /// A small ellipse (a dot) started from a person's points is off by a
+  /// good part of its size (an ellipse through six contour pixels of a dot
+  /// 14 px wide): its moments then fall frame after frame, the motion filter
+  /// takes that for a rate, and the true size fails the gate three frames
+  /// on. Its edges are searched again around each new fit until it settles.
+  void settleSmall(const vpImage<unsigned char> &I) {
+    const auto edges = edgesOfCutEllipse(I, *measurement_.ellipse, {});
+    if (const auto fitted = edges.size() >= kMinSites ? fitCut(edges, *measurement_.ellipse) : std::nullopt)
+      measurement_.ellipse = *fitted;
+  }
+
+  /// Before the first fit of a whole contour searched site by site (a small
+  /// ellipse), edges far from the predicted contour moved onto them (its
+  /// centre to their median: a dot's shape changes little from frame to
+  /// frame, its place a lot) are dropped: one stray edge of 28 doubled a
+  /// dot's fitted width, and no trimming after that fit recovers.
+  void dropStrays(std::vector<vpImagePoint> &edges, const ImageEllipse &predicted) const {
+    if (edges.size() < kMinSites) return;
+    std::vector<double> us, vs;
+    for (const auto &e : edges) us.push_back(e.get_u()), vs.push_back(e.get_v());
+    PixelEllipse moved = toPixels(cam_, predicted);
+    moved.u = median(us), moved.v = median(vs);
+    const double limit = std::max(kStrayPx, kStrayFraction * minorSemiAxisPx(predicted));
+    std::vector<vpImagePoint> kept;
+    for (const auto &e : edges)
+      if (pixelDistance(moved, e) <= limit) kept.push_back(e);
+    if (kept.size() >= kMinSites) edges = std::move(kept);
+  }
+
+  /// The polarity the searches around `e` hold to: a small ellipse's (its far
+  /// side and what it lies on are within a search's reach, with the other
+  /// sign); none for a larger one, whose shaded limb may be darker inside than
+  /// 3 px outside (a sphere in the hand-held sequences).
+  Polarity polarityFor(const ImageEllipse &e) const { return minorSemiAxisPx(e) < kSmallEllipsePx ? polarity_ : 0; }
+
+  /// The smaller semi-axis of an ellipse, pixels (2 √λ_min of its n_ij).
+  double minorSemiAxisPx(const ImageEllipse &e) const {
+    const PixelEllipse p = toPixels(cam_, e);
+    const double mean = (p.n20 + p.n02) / 2, gap = std::hypot((p.n20 - p.n02) / 2, p.n11);
+    return 2 * std::sqrt(std::max(0.0, mean - gap));
   }
 
   /// The ellipse through the edges of a cut contour: OpenCV's general fit,
@@ -319,38 +366,71 @@ class EllipseTracker : public PrimitiveTracker {
   /// found; ViSP's tracker is started again once enough of the contour is back
   /// in view.
   void trackShortArc(const vpImage<unsigned char> &I, const ImageEllipse &predicted, const TrackGuide &guide) {
-    const PixelEllipse p = toPixels(cam_, predicted);
+    const ImageEllipse before = *measurement_.ellipse;
+    ArcFit fit = searchAndFit(I, predicted, guide.range, guide.retry_range);
+    // A small dot far from its last shape: the prediction overshot (the dot
+    // stopped after a jerk) and part of the search found nothing of it, or
+    // something else. Searched again around where it was; the shape nearer
+    // the last one is kept.
+    // Then, as for a jerk out of rest (a search range still narrow), around
+    // the prediction as wide as allowed.
+    auto offShape = [&](const ArcFit &f) { return !f.fitted || shapeGap(*f.fitted, before) > kRetryShapeFraction; };
+    auto keepNearer = [&](ArcFit &&again) {
+      if (again.fitted && (!fit.fitted || shapeGap(*again.fitted, before) < shapeGap(*fit.fitted, before)))
+        fit = std::move(again);
+    };
+    if (arc_.whole() && minorSemiAxisPx(before) < kSmallEllipsePx && offShape(fit)) {
+      ++restarts_;
+      keepNearer(searchAndFit(I, before, guide.range, guide.retry_range));
+      if (offShape(fit)) keepNearer(searchAndFit(I, predicted, guide.retry_range, guide.retry_range));
+    }
+    if (!fit.fitted)
+      throw TrackingLost("ellipse: no ellipse fits the " + std::to_string(fit.found.edges.size()) + " edges of the " +
+                         std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view");
+    const PixelEllipse result = toPixels(cam_, *fit.fitted);
+    std::vector<double> distances;
+    for (const auto &e : fit.found.edges) distances.push_back(pixelDistance(result, e));
+    residual_ = median(distances);
+    measurement_ = {{}, *fit.fitted, {}};
+    arc_sites_ = std::move(fit.found.sites);
+    short_arc_ = true;
+    whole_ = false;  // the next frame with enough contour in view starts ViSP's tracker again
+    judge(static_cast<unsigned>(arc_sites_.size()), arc_.fraction * fit.samples);
+  }
+
+  struct ArcFit {
+    ArcEdges found;
+    std::optional<ImageEllipse> fitted;
+    size_t samples = 0;
+  };
+
+  /// The contour around `start` searched site by site `range` wide (`retry`
+  /// wide when too few edges answer), the ellipse fitted to the edges,
+  /// searched densely around the fit and fitted again.
+  ArcFit searchAndFit(const vpImage<unsigned char> &I, const ImageEllipse &start, unsigned range_px, unsigned retry_px) {
+    const PixelEllipse p = toPixels(cam_, start);
     if (!(p.n20 * p.n02 - p.n11 * p.n11 > 0)) throw TrackingLost("ellipse: degenerate prediction");
     // Samples over the whole contour; the search skips those out of view.
     const std::vector<ArcSample> samples = contourSamples(
         p, std::max(static_cast<int>(std::ceil(360.0 / settings_.ellipse_sample_step)),
                     static_cast<int>(std::ceil(kMinArcSamples / arc_.fraction))));
-    ArcEdges found;
+    ArcFit fit;
+    fit.samples = samples.size();
     {
-      RangeFor range(me_, guide.range);
-      found = searchArc(I, me_, samples, kBorderMargin);
+      RangeFor range(me_, range_px);
+      fit.found = searchArc(I, me_, samples, kBorderMargin, polarityFor(start));
     }
-    if (found.edges.size() < kMinSites) {
-      RangeFor range(me_, guide.retry_range);
-      found = searchArc(I, me_, samples, kBorderMargin);
+    if (fit.found.edges.size() < kMinSites && retry_px > range_px) {
+      RangeFor range(me_, retry_px);
+      fit.found = searchArc(I, me_, samples, kBorderMargin, polarityFor(start));
     }
-    auto fitted = found.edges.size() >= kMinSites ? fitCut(found.edges, predicted) : std::nullopt;
-    if (fitted) {
-      found.edges = edgesOfCutEllipse(I, *fitted, std::move(found.edges));
-      fitted = fitCut(found.edges, *fitted);
+    if (arc_.whole()) dropStrays(fit.found.edges, start);
+    fit.fitted = fit.found.edges.size() >= kMinSites ? fitCut(fit.found.edges, start) : std::nullopt;
+    if (fit.fitted) {
+      fit.found.edges = edgesOfCutEllipse(I, *fit.fitted, std::move(fit.found.edges));
+      fit.fitted = fitCut(fit.found.edges, *fit.fitted);
     }
-    if (!fitted)
-      throw TrackingLost("ellipse: no ellipse fits the " + std::to_string(found.edges.size()) + " edges of the " +
-                         std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view");
-    const PixelEllipse result = toPixels(cam_, *fitted);
-    std::vector<double> distances;
-    for (const auto &e : found.edges) distances.push_back(pixelDistance(result, e));
-    residual_ = median(distances);
-    measurement_ = {{}, *fitted, {}};
-    arc_sites_ = std::move(found.sites);
-    short_arc_ = true;
-    whole_ = false;  // the next frame with enough contour in view starts ViSP's tracker again
-    judge(static_cast<unsigned>(arc_sites_.size()), arc_.fraction * samples.size());
+    return fit;
   }
 
   /// Enough sites for the part in view (`expected` of them), and a good fit.
@@ -406,6 +486,7 @@ class EllipseTracker : public PrimitiveTracker {
   TrackerSpec settings_;
   vpCameraParameters cam_;
   EllipseModel model_;
+  Polarity polarity_ = 0;  ///< which side of the contour is brighter, from the first frame
   vpMe me_;
   ImageMeasurement measurement_;
   std::unique_ptr<vpMeEllipse> ellipse_;

@@ -109,6 +109,18 @@ TrackGuide PrimitiveMotion::guide() const {
   return g;
 }
 
+namespace {
+
+/// How far moment i of an ellipse (xc yc n20 n11 n02) may be from a reference
+/// value: kMomentGateFloor of the larger of the two; n11 (0 for a circle) at
+/// the scale of n20 and n02 beside it.
+double momentFloor(const std::vector<double> &reference, const std::vector<double> &z, size_t i) {
+  return kMomentGateFloor * (i == 3 ? std::sqrt(std::max(std::fabs(reference[2] * reference[4]), std::fabs(z[2] * z[4])))
+                                    : std::max(std::fabs(reference[i]), std::fabs(z[i])));
+}
+
+}  // namespace
+
 void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) const {
   if (!filter_.started()) return;
   const auto z = flattenMeasurement(alignToReference(m, *predicted()));
@@ -116,6 +128,7 @@ void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) c
   const auto k = kinds(shape_);
   if (z.size() != p.size()) return;
   static const char *names[] = {"rho", "theta", "xc", "yc", "n20", "n11", "n02"};
+  const auto last = flattenMeasurement(shape_);  // the last accepted measurement
   for (size_t i = 0; i < z.size(); ++i) {
     double floor = 0, shown_scale = 1;
     const char *unit = "";
@@ -123,16 +136,17 @@ void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) c
       case Kind::Position: floor = settings_.max_jump_px / cam_.get_px(), shown_scale = cam_.get_px(), unit = " px"; break;
       case Kind::Angle: floor = vpMath::rad(settings_.max_jump_deg), shown_scale = 180 / M_PI, unit = " deg"; break;
       case Kind::Moment:
-        // Relative to the larger of prediction and measurement: a size may halve or
-        // double (a shape change the filter carried on, after one blurred frame,
-        // must not make the true shape fail); n11 (0 for a circle) at the scale of
-        // n20 and n02 beside it (ellipse: xc yc n20 n11 n02).
-        floor = kMomentGateFloor * (i == 3 ? std::sqrt(std::max(std::fabs(p[2] * p[4]), std::fabs(z[2] * z[4])))
-                                           : std::max(std::fabs(p[i]), std::fabs(z[i])));
+        // A size may halve or double (a shape change the filter carried on,
+        // after one blurred frame, must not make the true shape fail).
+        floor = momentFloor(p, z, i);
         break;
     }
     const double limit = std::max(floor, settings_.gate_sigma * sigma[i]);
     const double innovation = std::fabs(z[i] - p[i]);
+    // A size within a factor of two of the last frame's passes too: the filter
+    // may have taken the fading of a motion blur (a small dot's moments fall
+    // 30 % a frame as it stops) for a rate, and predict a size that never comes.
+    if (k[i] == Kind::Moment && last.size() == z.size() && std::fabs(z[i] - last[i]) <= momentFloor(last, z, i)) continue;
     if (!(innovation <= limit)) {
       const char *name = m.lines.empty() ? names[2 + i] : names[i % 2];
       char text[200];

@@ -31,7 +31,8 @@ REPO = Path(__file__).resolve().parents[2]
 SPECS = Path(__file__).resolve().parent / "specs"
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
-        ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2")]
+        ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
+        ("real-dot", "real_dot", "mire-2")]
 HANDHELD = ["line", "cylinder", "sphere"]
 
 

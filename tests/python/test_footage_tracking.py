@@ -20,7 +20,8 @@ from primservo_harness import taskfile as tf
 
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50),
-        "circle": ("real_circle", "mire-2", 501), "square_edge": ("real_square_edge", "mire-2", 501)}
+        "circle": ("real_circle", "mire-2", 501), "square_edge": ("real_square_edge", "mire-2", 501),
+        "dot": ("real_dot", "mire-2", 501)}
 DARK = {"square_edge"}  # its reference follows the dark side of the edge (`reference --dark`)
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
 # Hand-held frames: the accuracy holds on the median frame; the worst frame (fast
