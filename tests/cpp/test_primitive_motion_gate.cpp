@@ -59,5 +59,22 @@ TEST(PrimitiveMotionGate, MoreThanThatOrACentreFarOffIsAnotherObject) {
   }
 }
 
+TEST(PrimitiveMotionGate, ASizeNearTheLastFramesPassesWhenTheFilterLearnedARate) {
+  // A small dot whose measured size fell 35 → 31 → 21 → 13 px² as a motion blur faded
+  // (mire-2, frames 1-4): the filter extrapolates the fall, and the dot's true 12.4 px²
+  // of the next frame is more than a factor of two from that prediction.
+  PrimitiveMotion motion(TrackerSpec{}, kCamera, 0.04, false);
+  auto dot = [](double n_px2) {
+    const double n = n_px2 / (kCamera.get_px() * kCamera.get_px());
+    return ImageMeasurement{{}, ImageEllipse{-0.16, 0.2, 22.0 / (480.0 * 480.0), 0, n}, {}};
+  };
+  motion.restart(dot(35));
+  for (double n : {31.0, 21.0, 13.0}) motion.update(dot(n));
+  const double predicted = motion.predicted()->ellipse->n02 * kCamera.get_px() * kCamera.get_px();
+  ASSERT_LT(predicted, 12.4 / 2) << "the premise: the filter predicts the fall going on";
+  EXPECT_NO_THROW(motion.gate(dot(12.4), "tracker"));
+  EXPECT_THROW(motion.gate(dot(40), "tracker"), TrackingLost);  // far from both
+}
+
 }  // namespace
 }  // namespace primservo
