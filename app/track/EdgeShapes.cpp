@@ -14,6 +14,8 @@ constexpr double kMergeAngle = 2.0 * M_PI / 180;  // segments on one line: angle
 constexpr double kMergeDistance = 3.0;            // pixels
 constexpr double kBorder = 3.0;                   // contour points this close to the border are the border's
 constexpr double kMaxEllipseResidual = 1.5;       // pixels, RMS
+constexpr size_t kMinContourPoints = 16;          // an ellipse candidate has this many edge points (a dot 10 px wide)
+constexpr double kMinSemiAxisPx = 3;              // and a semi-axis this long at least
 
 }  // namespace
 
@@ -153,11 +155,11 @@ std::vector<DetectedEllipse> findEllipses(const cv::Mat &edges, unsigned width, 
   cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
   std::vector<DetectedEllipse> found;
   for (const auto &contour : contours) {
-    if (contour.size() < 20) continue;
+    if (contour.size() < kMinContourPoints) continue;
     std::vector<cv::Point> points;  // the contour without what the image border cut
     for (const auto &p : contour)
       if (p.x >= kBorder && p.y >= kBorder && p.x <= width - 1 - kBorder && p.y <= height - 1 - kBorder) points.push_back(p);
-    if (points.size() < 20) continue;
+    if (points.size() < kMinContourPoints) continue;
     const cv::RotatedRect r = cv::fitEllipse(points);
     DetectedEllipse e;
     e.u = r.center.x;
@@ -166,7 +168,7 @@ std::vector<DetectedEllipse> findEllipses(const cv::Mat &edges, unsigned width, 
     e.a = 0.5 * std::max(r.size.width, r.size.height);
     e.b = 0.5 * std::min(r.size.width, r.size.height);
     e.angle = (r.angle + (width_major ? 0.0 : 90.0)) * M_PI / 180;
-    if (!std::isfinite(e.a) || !std::isfinite(e.b) || e.b < 5 || e.a > 2.0 * (width + height)) continue;
+    if (!std::isfinite(e.a) || !std::isfinite(e.b) || e.b < kMinSemiAxisPx || e.a > 2.0 * (width + height)) continue;
     if (e.u < 0 || e.v < 0 || e.u >= width || e.v >= height) continue;  // the centre must be seen
     e.residual = ellipseResidual(e, points);
     e.points = points.size();
