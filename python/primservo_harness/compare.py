@@ -32,7 +32,7 @@ SPECS = Path(__file__).resolve().parent / "specs"
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
         ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
-        ("real-dot", "real_dot", "mire-2")]
+        ("real-dot", "real_dot", "mire-2"), ("real-cube-dot", "real_cube_dot", "cube")]
 HANDHELD = ["line", "cylinder", "sphere"]
 
 

@@ -36,6 +36,7 @@ PROFILE_HALF = 7    # px sampled on each side of a contour point along its norma
 NEAR_PX = 15        # px: a dark object's line is looked for this near the previous frame's (it moves up to 10 px a frame)
 NEAR_BEYOND_PX = 30 # px: and this far beyond its ends
 LOCAL_PX = 20       # px: and its threshold is Otsu's of the pixels this near that line
+MIN_ELLIPSE_POINTS = 12  # contour points an ellipse is fitted to, at least (a dot 6 px across has 16)
 
 
 class ReferenceFitError(ValueError):
@@ -161,13 +162,13 @@ def fit_line(img, mask, near=None, dark=False):
 def fit_ellipse(img, mask):
     """((u, v), (a, b) semi-axes, angle of a in degrees, image coordinates) of the mask's contour."""
     pts = contour_points(mask)
-    if len(pts) < 20:
+    if len(pts) < MIN_ELLIPSE_POINTS:
         raise ReferenceFitError("too few contour points off the border for an ellipse")
     (cu, cv_), _, _ = cv2.fitEllipse(pts.astype(np.float32))
     normals = pts - [cu, cv_]
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     refined = refine_along_normals(img, pts, normals)
-    if len(refined) < 20:
+    if len(refined) < MIN_ELLIPSE_POINTS:
         raise ReferenceFitError("too few sub-pixel points for an ellipse")
     (cu, cv_), (w, h), ang = cv2.fitEllipse(refined.astype(np.float32))
     return (cu, cv_), (w / 2, h / 2), ang

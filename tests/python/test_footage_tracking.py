@@ -21,7 +21,8 @@ from primservo_harness import taskfile as tf
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50),
         "circle": ("real_circle", "mire-2", 501), "square_edge": ("real_square_edge", "mire-2", 501),
-        "dot": ("real_dot", "mire-2", 501)}
+        "dot": ("real_dot", "mire-2", 501), "cube_dot": ("real_cube_dot", "cube", 80)}
+FIRST = {"cube_dot": 0}  # the first file number (ViSP-images/cube counts from 0)
 DARK = {"square_edge"}  # its reference follows the dark side of the edge (`reference --dark`)
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
 # Hand-held frames: the accuracy holds on the median frame; the worst frame (fast
@@ -116,7 +117,8 @@ def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
     rows = realref.make_reference(task, realref.read_frames(str(VISP_IMAGES / sub / "image.%04d.pgm")), tmp_path / "r.csv",
                                   dark=kind in DARK)
     shipped = L.read_log_csv(REPO / "data" / "reference" / f"{task_name}.csv")
-    assert len(rows) == frames and list(shipped["frame"].astype(int)) == list(range(1, frames + 1))
+    first = FIRST.get(kind, 1)
+    assert len(rows) == frames and list(shipped["frame"].astype(int)) == list(range(first, first + frames))
     for key in task.feature_names():
         np.testing.assert_allclose([r[key] for r in rows], shipped[key], rtol=0, atol=1e-8)
 
