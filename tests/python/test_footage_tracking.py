@@ -131,3 +131,24 @@ def test_real_reference_sees_the_fast_motion_and_partial_views():
     assert np.abs(np.diff(line["rho_px"])).max() > 15 and line["visible_px"].min() < 60
     ell = L.read_log_csv(REPO / "data" / "reference" / "real_ellipse.csv")
     assert np.hypot(np.diff(ell["u"]), np.diff(ell["v"])).max() > 25 and ell["visible"].max() < 0.75
+
+
+# Automatic initialisation on the real sequences: nothing, or one pixel near the object.
+AUTO = {"line": None, "ellipse": None, "circle": [[160, 190]], "dot": [[93, 260]]}
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("kind", sorted(AUTO))
+def test_real_sequences_from_automatic_detection(primservo_exe, tmp_path, kind):
+    """`init: {auto: true}` (with `near:` one pixel of the object where the scene holds others
+    like it) finds the object of the reference in the first frame and tracks it on every frame."""
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    raw = yaml.safe_load((REPO / "data" / "tasks" / f"{task_name}.yaml").read_text())
+    raw["scene"][0]["init"] = {"auto": True, **({"near": AUTO[kind]} if AUTO[kind] else {})}
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    task = tf.write_task(raw, tmp_path / f"{task_name}_auto.yaml")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / sub / "image.%04d.pgm",
+                           REPO / "data" / "reference" / f"{task_name}.csv", tol=TOL)
+    assert_every_frame_tracked(res, run_dir, frames)
+    assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
