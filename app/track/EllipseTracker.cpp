@@ -5,7 +5,9 @@
 // view and on its residual. Partly out of the image, the ellipse is fitted to
 // edges searched every degree of the part in view (its centre and axes rest on
 // that part alone), and an arc too short for vpMeEllipse (under 120° of its
-// parameter) is searched site by site (EllipseArcSearch) instead.
+// parameter) is searched site by site (EllipseArcSearch) instead; so is a small
+// ellipse (a dot, a semi-axis under 12 px), holding to its contour's polarity.
+// A sphere's cut contour is fitted as a sphere's image (SphereImageFit).
 
 #include <algorithm>
 #include <cmath>
