@@ -6,7 +6,9 @@
 // that is in view, and a small residual. A line that leaves the view partly
 // keeps being tracked on what is left of it.
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
@@ -16,6 +18,7 @@
 #include <visp3/visual_features/vpFeatureLine.h>
 
 #include "ImageGeometry.h"
+#include "LineProfiles.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
 #include "visp_ext/LineConvention.h"
@@ -25,6 +28,15 @@ namespace {
 
 constexpr double kWeakSiteFraction = 0.4;  // of the median site strength: weaker sites are not this edge
 constexpr double kOutlierPx = 2.0;  // a refined site farther than this (and 3 robust sigmas) from the fit is dropped
+constexpr double kSupportPx = 1.0;  // an edge point this near a line supports it
+// The edge template (LineProfiles.h): a line is placed where its template fits
+// when that is within kMaxTemplateShiftPx of the sites' fit. The template is
+// learnt again every kRelearnFrames frames on a sharp one: the line moved less
+// than kSharpMotionPx since the frame before and its match found less than
+// kBlurredPx of blur. ViSP's sites farther than kFollowPx from the measured
+// line are moved onto it.
+constexpr double kMaxTemplateShiftPx = 4.0, kSharpMotionPx = 3.0, kBlurredPx = 1.5, kFollowPx = 0.5;
+constexpr int kRelearnFrames = 2;
 
 vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
   // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
@@ -64,6 +76,10 @@ class LinesTracker : public PrimitiveTracker {
     if (seed.lines.size() != count_)
       throw TrackingLost("expected " + std::to_string(count_) + " seed lines, got " + std::to_string(seed.lines.size()));
     lines_.clear();
+    templates_.assign(count_, std::nullopt);
+    frames_since_learnt_.assign(count_, 0);
+    blur_.assign(count_, -1.0);
+    previous_.clear();
     for (size_t k = 0; k < count_; ++k) {
       lines_.push_back(newLine());
       // A seed from the geometry is exact; one from a person or a detection may be a few pixels off.
@@ -74,6 +90,8 @@ class LinesTracker : public PrimitiveTracker {
 
   void track(const vpImage<unsigned char> &I, const TrackGuide &guide) override {
     const ImageMeasurement before = measurement_;
+    previous_ = before.lines;
+    for (int &frames : frames_since_learnt_) ++frames;
     visible_px_.resize(count_);
     residuals_.resize(count_);
     for (size_t k = 0; k < lines_.size(); ++k) {
@@ -116,6 +134,8 @@ class LinesTracker : public PrimitiveTracker {
           lines_[k]->track(I);
           measureLine(I, k);
           judgeLine(k);
+          learnTemplate(I, k);
+          followMeasurement(k);
           held = true;
           break;
         } catch (const TrackingLost &lost) {
@@ -200,13 +220,20 @@ class LinesTracker : public PrimitiveTracker {
   void measure(const vpImage<unsigned char> &I) {
     measurement_.lines.resize(lines_.size());
     residuals_.resize(lines_.size());
-    for (size_t k = 0; k < lines_.size(); ++k) measureLine(I, k);
+    for (size_t k = 0; k < lines_.size(); ++k) {
+      measureLine(I, k);
+      learnTemplate(I, k);
+      followMeasurement(k);
+    }
   }
 
   void measureLine(const vpImage<unsigned char> &I, size_t k) {
     vpFeatureLine feature;
     vpFeatureBuilder::create(feature, cam_, *lines_[k]);
     const ImageLine tracked{feature.getRho(), feature.getTheta()};
+    visp_lines_.resize(count_);
+    blur_.resize(count_, -1.0);
+    visp_lines_[k] = tracked;
     // The line's unit normal in pixels: (cos θ / px, sin θ / py), normalised.
     double nu = std::cos(tracked.theta) / cam_.get_px(), nv = std::sin(tracked.theta) / cam_.get_py();
     const double norm = std::hypot(nu, nv);
@@ -235,20 +262,92 @@ class LinesTracker : public PrimitiveTracker {
         sources.push_back(&site);
       }
     }
-    const auto fitted = fitLine(edges, cam_, tracked);
-    const ImageLine result = fitted ? *fitted : tracked;
+    auto fitted = fitLine(edges, cam_, tracked);
+    // The refit tilted off ViSP's line by edges on something else (an end,
+    // texture) that its outlier pass kept: the line more edges lie on wins,
+    // refitted on them.
+    if (fitted && support(tracked, edges) > support(*fitted, edges)) {
+      consensus_.clear();
+      const LineDistance to_tracked(cam_, tracked);
+      for (const auto &p : edges)
+        if (to_tracked(p) <= kSupportPx) consensus_.push_back(p);
+      fitted = fitLine(consensus_, cam_, tracked);
+    }
+    ImageLine result = fitted ? *fitted : tracked;
     auto &distances = distances_;
     distances.clear();
-    const LineDistance to_result(cam_, result);
-    for (const auto &p : edges) distances.push_back(to_result(p));
+    const LineDistance to_fit(cam_, result);
+    for (const auto &p : edges) distances.push_back(to_fit(p));
     sorted_.assign(distances.begin(), distances.end());
     residuals_[k] = medianInPlace(sorted_);
+    // The sites that support the fit, for the template.
+    inliers_.clear();
+    blur_[k] = -1;
+    const double inlier = std::max(kOutlierPx, 3 * 1.4826 * residuals_[k]);
+    if (fitted)
+      for (size_t i = 0; i < edges.size(); ++i)
+        if (distances[i] <= inlier) inliers_.push_back(edges[i]);
+    if (placeOnTemplate(I, k, result)) {
+      const LineDistance to_result(cam_, result);
+      for (size_t i = 0; i < edges.size(); ++i) distances[i] = to_result(edges[i]);
+    }
     measurement_.lines[k] = result;
     // Sites far off the fit (texture past the end of the edge, another edge)
     // are dropped from ViSP's line: its extent then follows the edge itself.
     const double limit = std::max(kOutlierPx, 3 * 1.4826 * residuals_[k]);
     for (size_t i = 0; i < sources.size(); ++i)
       if (distances[i] > limit) sources[i]->setState(vpMeSite::M_ESTIMATOR);
+  }
+
+  /// The sites' line `line` (fitted on inliers_) placed where its edge's
+  /// template fits best: the sites find the edge, the template places it (a
+  /// blurred or weak edge's sites stray by pixels, and the gradient peak of a
+  /// blurred shaded limb lies inside it). True when the line was replaced.
+  bool placeOnTemplate(const vpImage<unsigned char> &I, size_t k, ImageLine &line) {
+    if (inliers_.empty() || !templates_[k]) return false;
+    const auto matched = matchEdgeTemplate(I, cam_, line, inliers_, *templates_[k]);
+    if (!matched) return false;
+    // The match stays near the sites' fit (it refines it; it does not move to another edge).
+    const auto ends = projectOnLine(cam_, line, inliers_.front(), inliers_.back());
+    if (std::max(pixelDistance(cam_, matched->line, ends[0]), pixelDistance(cam_, matched->line, ends[1])) > kMaxTemplateShiftPx)
+      return false;
+    line = matched->line;
+    blur_[k] = matched->blur;
+    return true;
+  }
+
+  /// ViSP's sites moved onto the measured line when they lie off it (the
+  /// template placed it elsewhere): the next search starts from the edge, not
+  /// from where the sites strayed to (on a weak limb they drift inwards,
+  /// frame after frame, to the shading's gradient).
+  void followMeasurement(size_t k) {
+    vpImagePoint a, b;
+    lines_[k]->getExtremities(a, b);
+    if (lineGap(visp_lines_[k], measurement_.lines[k], {a, b}) > kFollowPx)
+      moveSites(*lines_[k], visp_lines_[k], measurement_.lines[k]);
+  }
+
+  /// Learns line k's edge template again on a sharp frame (the line moved
+  /// little since the frame before, and its match found little blur), every
+  /// kRelearnFrames frames: its appearance follows the view.
+  void learnTemplate(const vpImage<unsigned char> &I, size_t k) {
+    const ImageLine &line = measurement_.lines[k];
+    if (templates_[k]) {
+      if (frames_since_learnt_[k] < kRelearnFrames || blur_[k] >= kBlurredPx) return;
+      vpImagePoint a, b;
+      lines_[k]->getExtremities(a, b);
+      const auto ends = projectOnLine(cam_, line, a, b);
+      if (previous_.size() == count_ &&
+          std::max(pixelDistance(cam_, previous_[k], ends[0]), pixelDistance(cam_, previous_[k], ends[1])) >= kSharpMotionPx)
+        return;
+    }
+    if (auto learnt = learnEdgeTemplate(I, cam_, line, inliers_)) templates_[k] = std::move(learnt), frames_since_learnt_[k] = 0;
+  }
+
+  /// How many of `points` lie within kSupportPx of `line`.
+  size_t support(const ImageLine &line, const std::vector<vpImagePoint> &points) const {
+    const LineDistance to(cam_, line);
+    return static_cast<size_t>(std::count_if(points.begin(), points.end(), [&](const vpImagePoint &p) { return to(p) <= kSupportPx; }));
   }
 
   /// Largest distance (pixels) between two lines over the segment in view.
@@ -266,7 +365,13 @@ class LinesTracker : public PrimitiveTracker {
   std::vector<double> visible_px_, residuals_;
   // measureLine's working buffers.
   std::vector<double> strengths_, distances_, sorted_;
-  std::vector<vpImagePoint> edges_;
+  std::vector<vpImagePoint> edges_, inliers_, consensus_;
+  // Each line's edge template (learnt on a sharp frame), frames since, the lines of the frame before.
+  std::vector<std::optional<EdgeTemplate>> templates_;
+  std::vector<int> frames_since_learnt_;
+  std::vector<double> blur_;          // the blur each line's template match found this frame (-1: none)
+  std::vector<ImageLine> visp_lines_;  // ViSP's own lines this frame
+  std::vector<ImageLine> previous_;
   std::vector<vpMeSite *> sources_;
 };
 

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <visp3/core/vpPixelMeterConversion.h>
 
+#include "EdgeProfile.h"
 #include "visp_ext/LineConvention.h"
 
 namespace primservo {
@@ -32,15 +33,6 @@ inline double bilinearInside(const vpImage<unsigned char> &I, double u, double v
   return (1 - a) * (1 - b) * row[j] + a * (1 - b) * row[j + 1] + (1 - a) * b * next[j] + a * b * next[j + 1];
 }
 
-// Levels on each side of an edge are fitted on kLevelSpan + 1 samples from
-// kLevelNear pixels away, or from just outside a blurred edge's ramp (motion
-// blur spreads a moving edge over its path during the exposure), which is
-// looked for up to kMaxLevelNear pixels away.
-constexpr int kLevelNear = 2, kLevelSpan = 2, kMaxLevelNear = 9;
-// A sample belongs to the ramp while its central difference keeps the peak's
-// sign and this fraction of its size.
-constexpr double kRampFraction = 0.3;
-
 double median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
@@ -48,146 +40,37 @@ double median(std::vector<double> values) {
 
 }  // namespace
 
+bool readNormalProfile(const vpImage<unsigned char> &I, const vpImagePoint &centre, double nu, double nv, int M,
+                       int half, BeyondBorder beyond, double *samples) {
+  const double u0 = centre.get_u(), v0 = centre.get_v();
+  // The samples lie on a segment: when both of its ends are inside, all are,
+  // and no sample needs its own bounds check (the common case, and the cost).
+  // The bound is bilinear()'s replicate clamp: inside it, both modes agree.
+  const double reach_u = half * std::fabs(nu), reach_v = half * std::fabs(nv);
+  const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1.001 &&
+                      v0 + reach_v < I.getHeight() - 1.001;
+  for (int k = M - half; k <= M + half; ++k) {
+    const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
+    samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v, beyond);
+    if (std::isnan(samples[k])) return false;
+  }
+  return true;
+}
+
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,
                                             double nv, int reach, BeyondBorder beyond, BlurredLevels levels) {
   // Intensity samples at t = −M … M along the normal, M leaving room for the
   // level fits of the widest ramp; a sharp edge reads only ±core of them.
-  const int M = reach + kMaxLevelNear + kLevelSpan + 1, n = 2 * M + 1;
-  const int core = reach + kLevelNear + kLevelSpan + 1;
+  const int M = profileHalfLength(reach), n = 2 * M + 1;
+  const int core = profileCoreLength(reach);
   double samples[96];
   if (n > 96) return std::nullopt;
-  const double u0 = site.get_u(), v0 = site.get_v();
-  // Samples M − half … M + half. They lie on a segment: when both of its ends
-  // are inside, all are, and no sample needs its own bounds check (the common
-  // case, and the cost). The bound is bilinear()'s replicate clamp: inside
-  // it, both modes agree.
-  auto read = [&](int half) {
-    const double reach_u = half * std::fabs(nu), reach_v = half * std::fabs(nv);
-    const bool inside = u0 - reach_u >= 0 && v0 - reach_v >= 0 && u0 + reach_u < I.getWidth() - 1.001 &&
-                        v0 + reach_v < I.getHeight() - 1.001;
-    for (int k = M - half; k <= M + half; ++k) {
-      const double u = u0 + (k - M) * nu, v = v0 + (k - M) * nv;
-      samples[k] = inside ? bilinearInside(I, u, v) : bilinear(I, u, v, beyond);
-      if (std::isnan(samples[k])) return false;
-    }
-    return true;
-  };
+  auto read = [&](int half) { return readNormalProfile(I, site, nu, nv, M, half, beyond, samples); };
   if (!read(core)) return std::nullopt;
-  auto gradient = [&](int k) { return 0.5 * (samples[k + 1] - samples[k - 1]); };
-  // The strongest central difference within ±reach: the edge's pixel.
-  int peak = -1;
-  double peak_g = 0;
-  for (int k = M - reach; k <= M + reach; ++k) {
-    const double g = gradient(k);
-    if (std::fabs(g) > std::fabs(peak_g)) peak_g = g, peak = k;
-  }
-  if (peak <= M - reach || peak >= M + reach || std::fabs(peak_g) < 2.0) return std::nullopt;  // at the border, or no edge
-
-  // The ramp: the samples about the peak whose gradient keeps its sign and a
-  // good part of its size. A sharp edge's is two or three samples; a blurred
-  // edge's is wider, and so is a sharp limb's whose inside is shaded (the
-  // shading's slope continues the step).
-  auto onRamp = [&](int k) { return gradient(k) * (peak_g > 0 ? 1 : -1) >= kRampFraction * std::fabs(peak_g); };
-  int lo = peak, hi = peak;
-  auto extend = [&](int limit) {
-    lo = hi = peak;
-    while (peak - lo < limit && onRamp(lo - 1)) --lo;
-    while (hi - peak < limit && onRamp(hi + 1)) ++hi;
-  };
-  extend(core - (peak > M ? peak - M : M - peak) - 2);  // within the core samples
-  // Near the border (replicated samples) a wide ramp may be the border's: the sharp edge's levels.
-  bool wide = hi - lo > 2 && beyond == BeyondBorder::refuse && levels == BlurredLevels::beyond_half_ramp;
-  if (wide) {
-    wide = read(M);  // the wide profile may leave the image: then the sharp edge's levels
-    if (wide) extend(kMaxLevelNear - 1);
-  }
-
-  // The intensity on each side is a line (shading, gradients), fitted on
-  // kLevelSpan + 1 samples: the edge is where the profile crosses their mean
-  // (unlike the gradient peak, not pulled towards the shaded side), nearest
-  // the peak between the two fits.
-  struct Level {
-    double intercept = 0, slope = 0;
-    double at(double t) const { return intercept + slope * t; }
-  };
-  auto fitLevel = [&](int from, int to) {
-    double st = 0, sy = 0, stt = 0, sty = 0, count = 0;
-    for (int k = from; k <= to; ++k) st += k, sy += samples[k], stt += double(k) * k, sty += k * samples[k], ++count;
-    const double slope = (count * sty - st * sy) / (count * stt - st * st);
-    return Level{(sy - slope * st) / count, slope};
-  };
-  Level left, right;
-  // Levels fitted up to left_end and from right_start; returns the crossing.
-  auto crossing = [&](int left_end, int right_start) -> std::optional<double> {
-    left = fitLevel(left_end - kLevelSpan, left_end);
-    right = fitLevel(right_start, right_start + kLevelSpan);
-    double edge = peak;
-    for (int iteration = 0; iteration < 2; ++iteration) {
-      const double mid = 0.5 * (left.at(edge) + right.at(edge));
-      bool found = false;
-      double best = 0;
-      for (int k = left_end + 1; k < right_start - 1; ++k) {
-        const double a = samples[k] - mid, b = samples[k + 1] - mid;
-        if ((a <= 0 && b > 0) || (a >= 0 && b < 0)) {
-          const double c = k + a / (a - b);
-          if (!found || std::fabs(c - peak) < std::fabs(best - peak)) best = c;
-          found = true;
-        }
-      }
-      if (!found) return std::nullopt;
-      edge = best;
-    }
-    return edge;
-  };
-  std::optional<double> edge;
-  int left_end = peak - kLevelNear, right_start = peak + kLevelNear;  // where the level fits end and start
-  bool by_area = false;  // a blurred edge: placed by the area under the profile
-  if (wide) {
-    // Levels beyond the whole ramp first. No crossing between them: no edge
-    // (the sharp edge's levels would lie on the ramp).
-    const auto first = crossing(lo - 1, hi + 1);
-    if (!first) return std::nullopt;
-    // Blur spreads an edge evenly about it: a ramp longer on one side is the
-    // shading of a limb's inside, whose curve far from the limb must stay out
-    // of the fit. Levels beyond the ramp's shorter half about the first
-    // crossing, then the area.
-    const double half = std::min(*first - lo, hi - *first);
-    if (half >= kLevelNear) {
-      left_end = static_cast<int>(std::floor(*first - half)) - 2;
-      right_start = static_cast<int>(std::ceil(*first + half)) + 2;
-      edge = crossing(left_end, right_start);
-      by_area = edge.has_value();
-    }
-  }
-  if (!edge) edge = crossing(left_end = peak - kLevelNear, right_start = peak + kLevelNear);  // sharp: as ever
+  const auto edge = edgeInProfile(samples, reach, beyond == BeyondBorder::refuse && levels == BlurredLevels::beyond_half_ramp,
+                                  [&] { return read(M); });
   if (!edge) return std::nullopt;
-  if (by_area) {
-    // Where a sloped side meets a blurred step the blur lifts the profile on
-    // that side and the mid-level crossing moves off the edge (~ slope × blur
-    // / 8 over the step's gradient). A blur (motion or lens, any symmetric
-    // kernel) keeps the area under the profile, so the edge e is where the
-    // unblurred two-level profile has the samples' area over the window
-    // (a, b) of the ramp and both level fits: ∫_a^e left + ∫_e^b right = Σ
-    // samples (the fits' residuals sum to zero on their samples: they add
-    // nothing). Newton from the crossing. Left over: the area the blur
-    // carries across a sloped end of the window, Δslope × σ²/2.
-    const int from = left_end - kLevelSpan, to = right_start + kLevelSpan;
-    const double a = from - 0.5, b = to + 0.5;
-    double area = 0;  // of the samples, one pixel each
-    for (int k = from; k <= to; ++k) area += samples[k];
-    auto integral = [](const Level &l, double x0, double x1) {
-      return l.intercept * (x1 - x0) + 0.5 * l.slope * (x1 * x1 - x0 * x0);
-    };
-    double e = *edge;
-    for (int iteration = 0; iteration < 4; ++iteration) {
-      const double residual = integral(left, a, e) + integral(right, e, b) - area;
-      const double step = left.at(e) - right.at(e);  // d(residual)/de
-      if (!(std::fabs(step) > 1.0)) break;           // no step between the levels: keep the crossing
-      e -= residual / step;
-    }
-    if (e > from + kLevelSpan && e < to - kLevelSpan) edge = e;
-  }
-  const double t = *edge - M;
+  const double t = *edge;
   vpImagePoint refined;
   refined.set_uv(site.get_u() + t * nu, site.get_v() + t * nv);
   return refined;

@@ -40,6 +40,11 @@ enum class BlurredLevels {
   as_sharp,
 };
 
+/// Intensities at centre + (k − M)·(nu, nv) into samples[k], k = M − half …
+/// M + half (bilinear); false when one leaves the image (`refuse`).
+bool readNormalProfile(const vpImage<unsigned char> &I, const vpImagePoint &centre, double nu, double nv, int M,
+                       int half, BeyondBorder beyond, double *samples);
+
 /// The edge point nearest `site` along the unit normal (nu, nv), in pixels;
 /// nothing when no clear gradient peak lies within `reach` pixels.
 std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, const vpImagePoint &site, double nu,

@@ -1,0 +1,86 @@
+#include "EdgeTemplate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace primservo {
+namespace {
+
+constexpr int kCentre = EdgeTemplate::kHalfWidth * EdgeTemplate::kPerPixel;
+
+/// `samples` at fractional index k, linear between samples, clamped to them.
+double interpolate(const std::vector<double> &samples, double k) {
+  k = std::clamp(k, 0.0, static_cast<double>(samples.size() - 1));
+  const size_t i = std::min(static_cast<size_t>(k), samples.size() - 2);
+  const double f = k - i;
+  return (1 - f) * samples[i] + f * samples[i + 1];
+}
+
+}  // namespace
+
+EdgeTemplate::EdgeTemplate(const std::vector<double> &profile) {
+  // The running integral (trapezoids, grey × px) gives every box blur: the
+  // mean over [t − L/2, t + L/2] is the integral's difference over L.
+  std::vector<double> integral(profile.size(), 0.0);
+  for (size_t k = 1; k < profile.size(); ++k)
+    integral[k] = integral[k - 1] + 0.5 * (profile[k] + profile[k - 1]) / kPerPixel;
+  const size_t blurs = static_cast<size_t>(std::lround(kMaxBlurPx / kBlurStepPx)) + 1;
+  blurred_.assign(blurs, profile);
+  for (size_t b = 1; b < blurs; ++b) {
+    const double length = b * kBlurStepPx, half = length / 2 * kPerPixel;
+    for (size_t k = 0; k < profile.size(); ++k)
+      blurred_[b][k] = (interpolate(integral, k + half) - interpolate(integral, k - half)) / length;
+  }
+}
+
+double EdgeTemplate::blurred(size_t blur_index, double t) const {
+  return interpolate(blurred_[blur_index], t * kPerPixel + kCentre);
+}
+
+std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int half, double reach) const {
+  const int n = 2 * half + 1;
+  double mean_p = 0;
+  for (int k = 0; k < n; ++k) mean_p += profile[k];
+  mean_p /= n;
+  double var_p = 0;
+  for (int k = 0; k < n; ++k) var_p += (profile[k] - mean_p) * (profile[k] - mean_p);
+  // The residual of the best gain and level for one shift and blur (a linear
+  // least-squares fit in closed form); +inf for a negative gain.
+  double model[256];
+  if (n > 256) return std::nullopt;
+  auto residual = [&](size_t blur, double offset) {
+    double mean_m = 0;
+    for (int k = 0; k < n; ++k) mean_m += model[k] = blurred(blur, (k - half) - offset);
+    mean_m /= n;
+    double cov = 0, var_m = 0;
+    for (int k = 0; k < n; ++k) {
+      const double dm = model[k] - mean_m;
+      cov += dm * (profile[k] - mean_p), var_m += dm * dm;
+    }
+    if (!(var_m > 0) || cov <= 0) return std::numeric_limits<double>::infinity();
+    return var_p - cov * cov / var_m;
+  };
+  struct Best {
+    size_t blur = 0;
+    double offset = 0, sse = std::numeric_limits<double>::infinity();
+  } best;
+  auto search = [&](size_t b_lo, size_t b_hi, double o_lo, double o_hi, double o_step) {
+    for (size_t blur = b_lo; blur <= b_hi; ++blur)
+      for (double offset = std::max(-reach, o_lo); offset <= std::min(reach, o_hi) + 1e-9; offset += o_step) {
+        const double sse = residual(blur, offset);
+        if (sse < best.sse) best = {blur, offset, sse};
+      }
+  };
+  // Every blur on the template's own sample spacing, then finer offsets about the best.
+  const double coarse_step = 1.0 / kPerPixel;
+  search(0, blurred_.size() - 1, -reach, reach, coarse_step);
+  if (!std::isfinite(best.sse)) return std::nullopt;
+  const Best coarse = best;
+  search(coarse.blur > 0 ? coarse.blur - 1 : 0, std::min(coarse.blur + 1, blurred_.size() - 1),
+         coarse.offset - coarse_step, coarse.offset + coarse_step, 0.05);
+  if (std::fabs(best.offset) > reach - 0.1 || best.blur + 1 >= blurred_.size()) return std::nullopt;  // at a bound
+  return Match{best.offset, best.blur * kBlurStepPx, std::sqrt(best.sse / n)};
+}
+
+}  // namespace primservo

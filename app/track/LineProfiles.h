@@ -1,0 +1,41 @@
+#pragma once
+// A line's profiles across it, stacked along it: its edge's appearance is
+// learnt on sharp frames (an EdgeTemplate) and found again in motion-blurred
+// ones. Averaging the profiles of the sites over stretches of the line first
+// leaves the texture and the noise of single sites out of the fit (on a
+// textured, noisy, blurred edge their edge points scatter by 0.5-2 px).
+
+#include <optional>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+#include "EdgeTemplate.h"
+#include "ImageMeasurement.h"
+
+namespace primservo {
+
+/// The mean profile across `line` (normalised) at `sites` (edge points in
+/// pixels, near the line), as an EdgeTemplate centred on the line. Sites
+/// whose profile leaves the image, or whose contrast has the other sign than
+/// most, are left out; nothing with fewer than 6 left.
+std::optional<EdgeTemplate> learnEdgeTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                              const ImageLine &line, const std::vector<vpImagePoint> &sites);
+
+struct TemplateLine {
+  ImageLine line;
+  double blur;  ///< median blur length fitted on the stretches (px)
+};
+
+/// The line near `line` where `edge` fits its stretches best: the sites in
+/// order along the line, split into stretches of about six, each stretch's
+/// mean profile matched to the template (shift and blur), the line fitted
+/// through the matched points; twice, the second time across the first
+/// result. Nothing when fewer than two stretches match.
+std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                              const ImageLine &line, const std::vector<vpImagePoint> &sites,
+                                              const EdgeTemplate &edge);
+
+}  // namespace primservo
