@@ -51,7 +51,16 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
   if (n > 256) return std::nullopt;
   auto residual = [&](size_t blur, double offset) {
     double mean_m = 0;
-    for (int k = 0; k < n; ++k) mean_m += model[k] = blurred(blur, (k - half) - offset);
+    const double shifted = offset * kPerPixel;
+    const long whole = std::lround(shifted);
+    const std::vector<double> &table = blurred_[blur];
+    const long first = kCentre - half * kPerPixel - whole, last = first + 2 * half * kPerPixel;
+    if (std::fabs(shifted - whole) < 1e-9 && first >= 0 && last < static_cast<long>(table.size())) {
+      // On the template's own samples (the coarse stages): no interpolation.
+      for (int k = 0; k < n; ++k) mean_m += model[k] = table[first + k * kPerPixel];
+    } else {
+      for (int k = 0; k < n; ++k) mean_m += model[k] = blurred(blur, (k - half) - offset);
+    }
     mean_m /= n;
     double cov = 0, var_m = 0;
     for (int k = 0; k < n; ++k) {
@@ -65,20 +74,26 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
     size_t blur = 0;
     double offset = 0, sse = std::numeric_limits<double>::infinity();
   } best;
-  auto search = [&](size_t b_lo, size_t b_hi, double o_lo, double o_hi, double o_step) {
-    for (size_t blur = b_lo; blur <= b_hi; ++blur)
+  auto search = [&](long b_lo, long b_hi, long b_step, double o_lo, double o_hi, double o_step) {
+    b_lo = std::max(b_lo, 0L), b_hi = std::min(b_hi, static_cast<long>(blurred_.size()) - 1);
+    for (long blur = b_lo; blur <= b_hi; blur += b_step)
       for (double offset = std::max(-reach, o_lo); offset <= std::min(reach, o_hi) + 1e-9; offset += o_step) {
-        const double sse = residual(blur, offset);
-        if (sse < best.sse) best = {blur, offset, sse};
+        const double sse = residual(static_cast<size_t>(blur), offset);
+        if (sse < best.sse) best = {static_cast<size_t>(blur), offset, sse};
       }
   };
-  // Every blur on the template's own sample spacing, then finer offsets about the best.
-  const double coarse_step = 1.0 / kPerPixel;
-  search(0, blurred_.size() - 1, -reach, reach, coarse_step);
+  // Coarse to fine: blurs 1 px and offsets 0.5 px apart, then 0.5 px and
+  // 0.25 px about the best, then offsets 0.05 px apart. The residual is smooth
+  // over a pixel or more (an edge is that wide): no minimum falls between.
+  const long per_px = static_cast<long>(std::lround(1.0 / kBlurStepPx));
+  search(0, static_cast<long>(blurred_.size()) - 1, per_px, -reach, reach, 0.5);
   if (!std::isfinite(best.sse)) return std::nullopt;
-  const Best coarse = best;
-  search(coarse.blur > 0 ? coarse.blur - 1 : 0, std::min(coarse.blur + 1, blurred_.size() - 1),
-         coarse.offset - coarse_step, coarse.offset + coarse_step, 0.05);
+  Best coarse = best;
+  search(static_cast<long>(coarse.blur) - per_px, static_cast<long>(coarse.blur) + per_px, 1, coarse.offset - 0.5,
+         coarse.offset + 0.5, 0.25);
+  coarse = best;
+  search(static_cast<long>(coarse.blur) - 1, static_cast<long>(coarse.blur) + 1, 1, coarse.offset - 0.25,
+         coarse.offset + 0.25, 0.05);
   if (std::fabs(best.offset) > reach - 0.1 || best.blur + 1 >= blurred_.size()) return std::nullopt;  // at a bound
   return Match{best.offset, best.blur * kBlurStepPx, std::sqrt(best.sse / n)};
 }

@@ -17,6 +17,7 @@ constexpr double kReachPx = 3.0;    // the edge is looked for this far either si
 constexpr int kStretchHalf = 10;    // a stretch's profile: ±10 px across the line
 constexpr int kSitesPerStretch = 6, kMinSitesPerStretch = 4;
 constexpr int kProfilesAround = 2;
+constexpr int kLearnProfiles = 200, kStretchProfiles = 60;
 constexpr double kProfileSpacingPx = 1.0;
 constexpr int kMinStretches = 3, kMaxStretches = 6;
 constexpr size_t kMinTemplateSites = 6;
@@ -54,18 +55,18 @@ struct StackedProfile {
 };
 
 StackedProfile stack(const vpImage<unsigned char> &I, const PixelLine &across, const std::vector<vpImagePoint> &sites,
-                     const std::vector<size_t> &members, int half, int per_pixel) {
+                     const std::vector<size_t> &members, int half, int per_pixel, int around) {
   const int M = half * per_pixel, n = 2 * M + 1;
   const double step_u = across.c / per_pixel, step_v = across.s / per_pixel;
   std::vector<std::vector<double>> profiles;
   std::vector<vpImagePoint> feet;
   std::vector<int> signs;
   int balance = 0;
-  // kProfilesAround profiles each side of every site, kProfileSpacingPx apart
-  // along the line: the texture and the noise average over more of the edge
-  // than the sites alone (5 px apart by default).
+  // `around` profiles each side of every site, kProfileSpacingPx apart along
+  // the line: the texture and the noise average over more of the edge than
+  // the sites alone (5 px apart by default).
   for (size_t i : members)
-    for (int j = -kProfilesAround; j <= kProfilesAround; ++j) {
+    for (int j = -around; j <= around; ++j) {
     std::vector<double> samples(n);
     vpImagePoint foot = across.foot(sites[i]);
     foot.set_uv(foot.get_u() - j * kProfileSpacingPx * across.s, foot.get_v() + j * kProfileSpacingPx * across.c);
@@ -118,8 +119,12 @@ std::optional<EdgeTemplate> learnEdgeTemplate(const vpImage<unsigned char> &I, c
                                               const ImageLine &line, const std::vector<vpImagePoint> &sites) {
   std::vector<size_t> all(sites.size());
   std::iota(all.begin(), all.end(), 0);
-  const auto stacked = stack(I, toPixels(cam, line), sites, all, EdgeTemplate::kHalfWidth, EdgeTemplate::kPerPixel);
-  if (stacked.count < static_cast<int>(kMinTemplateSites) * (2 * kProfilesAround + 1)) return std::nullopt;
+  if (sites.size() < kMinTemplateSites) return std::nullopt;
+  // About kLearnProfiles profiles: a long line's sites alone average its texture out.
+  const int around = std::clamp((kLearnProfiles / static_cast<int>(sites.size()) - 1) / 2, 0, kProfilesAround);
+  const auto stacked =
+      stack(I, toPixels(cam, line), sites, all, EdgeTemplate::kHalfWidth, EdgeTemplate::kPerPixel, around);
+  if (stacked.count < static_cast<int>(kMinTemplateSites) * (2 * around + 1)) return std::nullopt;
   // Centred on the edge found on the mean profile itself (one pixel apart, as
   // for a site): a line a little off its edge does not shift the template.
   const int M = EdgeTemplate::kHalfWidth * EdgeTemplate::kPerPixel, half = profileHalfLength(static_cast<int>(kReachPx));
@@ -161,8 +166,10 @@ std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, c
     const PixelLine across = toPixels(cam, current.line);
     std::vector<MatchedPoint> points;
     for (const auto &m : members) {
-      const auto stacked = stack(I, across, sites, m, kStretchHalf, 1);
-      if (stacked.count < kMinSitesPerStretch * (2 * kProfilesAround + 1)) continue;
+      // About kStretchProfiles profiles: a long line's stretches need no more than its sites.
+      const int around = std::clamp((kStretchProfiles / static_cast<int>(m.size()) - 1) / 2, 0, kProfilesAround);
+      const auto stacked = stack(I, across, sites, m, kStretchHalf, 1, around);
+      if (stacked.count < kMinSitesPerStretch * (2 * around + 1)) continue;
       const auto match = edge.match(stacked.mean.data(), kStretchHalf, kReachPx);
       if (!match) continue;
       largest_offset = std::max(largest_offset, std::fabs(match->offset));

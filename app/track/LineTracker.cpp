@@ -31,12 +31,13 @@ constexpr double kOutlierPx = 2.0;  // a refined site farther than this (and 3 r
 constexpr double kSupportPx = 1.0;  // an edge point this near a line supports it
 // The edge template (LineProfiles.h): a line is placed where its template fits
 // when that is within kMaxTemplateShiftPx of the sites' fit. The template is
-// learnt again every kRelearnFrames frames on a sharp one: the line moved less
-// than kSharpMotionPx since the frame before and its match found less than
-// kBlurredPx of blur. ViSP's sites farther than kFollowPx from the measured
-// line are moved onto it.
+// learnt again on a sharp frame (the line moved less than kSharpMotionPx since
+// the frame before and its match found less than kBlurredPx of blur) once the
+// line moved kRelearnShiftPx since, or kRelearnFrames frames after. ViSP's
+// sites farther than kFollowPx from the measured line are moved onto it.
 constexpr double kMaxTemplateShiftPx = 4.0, kSharpMotionPx = 3.0, kBlurredPx = 1.5, kFollowPx = 0.5;
-constexpr int kRelearnFrames = 2;
+constexpr double kRelearnShiftPx = 3.0;
+constexpr int kRelearnFrames = 10;
 
 vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
   // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
@@ -78,6 +79,7 @@ class LinesTracker : public PrimitiveTracker {
     lines_.clear();
     templates_.assign(count_, std::nullopt);
     frames_since_learnt_.assign(count_, 0);
+    learnt_at_.assign(count_, ImageLine{});
     blur_.assign(count_, -1.0);
     previous_.clear();
     for (size_t k = 0; k < count_; ++k) {
@@ -328,20 +330,23 @@ class LinesTracker : public PrimitiveTracker {
   }
 
   /// Learns line k's edge template again on a sharp frame (the line moved
-  /// little since the frame before, and its match found little blur), every
+  /// little since the frame before, and its match found little blur) once it
+  /// moved kRelearnShiftPx in the image since the last time, or every
   /// kRelearnFrames frames: its appearance follows the view.
   void learnTemplate(const vpImage<unsigned char> &I, size_t k) {
     const ImageLine &line = measurement_.lines[k];
+    vpImagePoint a, b;
+    lines_[k]->getExtremities(a, b);
     if (templates_[k]) {
-      if (frames_since_learnt_[k] < kRelearnFrames || blur_[k] >= kBlurredPx) return;
-      vpImagePoint a, b;
-      lines_[k]->getExtremities(a, b);
-      const auto ends = projectOnLine(cam_, line, a, b);
-      if (previous_.size() == count_ &&
-          std::max(pixelDistance(cam_, previous_[k], ends[0]), pixelDistance(cam_, previous_[k], ends[1])) >= kSharpMotionPx)
-        return;
+      if (blur_[k] >= kBlurredPx) return;
+      if (previous_.size() == count_ && lineGap(previous_[k], line, {a, b}) >= kSharpMotionPx) return;
+      if (frames_since_learnt_[k] < kRelearnFrames && lineGap(learnt_at_[k], line, {a, b}) < kRelearnShiftPx) return;
     }
-    if (auto learnt = learnEdgeTemplate(I, cam_, line, inliers_)) templates_[k] = std::move(learnt), frames_since_learnt_[k] = 0;
+    if (auto learnt = learnEdgeTemplate(I, cam_, line, inliers_)) {
+      templates_[k] = std::move(learnt);
+      frames_since_learnt_[k] = 0;
+      learnt_at_[k] = line;
+    }
   }
 
   /// How many of `points` lie within kSupportPx of `line`.
@@ -369,6 +374,7 @@ class LinesTracker : public PrimitiveTracker {
   // Each line's edge template (learnt on a sharp frame), frames since, the lines of the frame before.
   std::vector<std::optional<EdgeTemplate>> templates_;
   std::vector<int> frames_since_learnt_;
+  std::vector<ImageLine> learnt_at_;  // where each line was when its template was learnt
   std::vector<double> blur_;          // the blur each line's template match found this frame (-1: none)
   std::vector<ImageLine> visp_lines_;  // ViSP's own lines this frame
   std::vector<ImageLine> previous_;
