@@ -68,8 +68,8 @@ enum class LostReference { predicted, last_seen };
 
 /// What points detection at the primitive: the task's near points and region
 /// at the start; after a loss the reference and the gate around it.
-DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, bool after_loss,
-                      LostReference reference = LostReference::predicted) {
+DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, const vpImage<unsigned char> &I,
+                      bool after_loss, LostReference reference = LostReference::predicted) {
   DetectionHint hint;
   hint.cam = task.camera.pinhole();
   if (const auto &init = initOf(task.scene[p])) {
@@ -77,6 +77,12 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, b
     hint.roi = init->roi;
   }
   if (after_loss) {
+    // What was tracked before the loss judges the candidates by their looks:
+    // the nearest edge where a line left the view may be a bar beside it.
+    hint.accept = [&session, &I, p](const TrackerSeed &candidate) {
+      const auto resembles = session.resembles(p, I, candidate);
+      return !resembles || *resembles;
+    };
     if (reference == LostReference::predicted) {
       hint.predicted = session.predicted(p);
       // The gate widens with the prediction's uncertainty, which grows every frame
@@ -145,11 +151,11 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
     } else {
       try {
         try {
-          seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, redetect)));
+          seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, I, redetect)));
         } catch (const DetectionFailed &) {
           if (!redetect) throw;
           seeds_.push_back(detector.detect(task_.scene[p], description, record,
-                                           hintFor(task_, p, session_, redetect, LostReference::last_seen)));
+                                           hintFor(task_, p, session_, I, redetect, LostReference::last_seen)));
           record["near"] = "last_seen";
         }
       } catch (const DetectionFailed &e) {

@@ -53,6 +53,10 @@ class ServoSession {
   /// Standard deviation of the primitive's predicted position, pixels.
   double predictionSigmaPx(size_t primitive) const { return motion_.at(primitive).positionSigmaPx(); }
   size_t primitiveCount() const { return trackers_.size(); }
+  /// Whether a re-detection candidate looks like the primitive its tracker followed (PrimitiveTracker::resembles).
+  std::optional<bool> resembles(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &candidate) const {
+    return trackers_.at(primitive)->resembles(I, candidate);
+  }
   /// Restarts of the trackers from their own refined fit, over the run.
   unsigned trackerRestarts() const;
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -147,6 +148,7 @@ TrackerSeed Detector::findLine(const DetectionHint &hint, std::string &descripti
       if (std::isfinite(cost)) order.push_back({cost, k});
     }
     std::stable_sort(order.begin(), order.end(), [](const auto &x, const auto &y) { return x.first < y.first; });
+    int refused = 0;
     for (const auto &[cost, k] : order) {
       TrackerSeed candidate;
       try {
@@ -154,11 +156,19 @@ TrackerSeed Detector::findLine(const DetectionHint &hint, std::string &descripti
       } catch (const DetectionFailed &) {
         continue;
       }
+      if (hint.accept && !hint.accept(candidate)) {
+        ++refused;
+        continue;
+      }
       const DetectedLine &l = takeLine(k);
+      if (refused) record["refused_by_appearance"] = refused;
       record["lines"] = {lineRecord(l)};
       description = "line " + format("(%.1f, %.1f)-(%.1f, %.1f)", l.a.get_u(), l.a.get_v(), l.b.get_u(), l.b.get_v());
       return candidate;
     }
+    if (refused)
+      throw DetectionFailed("no straight edge that looks like the line (" + std::to_string(refused) +
+                            " refused by their appearance)");
     throw DetectionFailed(hint.empty() ? "no straight edge found" : "no straight edge where it was expected");
   }
 }
@@ -173,8 +183,7 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
     // Each limb inside the region; the near points near one limb or the other.
     DetectionHint region_only = hint;
     region_only.near.clear();
-    double best = 0;
-    size_t bi = 0, bj = 0;
+    std::vector<std::tuple<double, size_t, size_t>> pairs;  // score, i, j
     for (size_t i = 0; i < lines_.size(); ++i) {
       if (line_taken_[i] || !std::isfinite(lineCost(lines_[i], region_only, nullptr))) continue;
       for (size_t j = i + 1; j < lines_.size(); ++j) {
@@ -202,16 +211,36 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
           if (gap > hint.gate_px) continue;
           score /= 1 + gap;
         }
-        if (score > best) {
-          best = score;
-          bi = i;
-          bj = j;
-        }
+        if (score > 0) pairs.push_back({score, i, j});
       }
     }
-    if (best <= 0)
+    // The best pair first; one that does not look like the lost cylinder is skipped.
+    std::stable_sort(pairs.begin(), pairs.end(), [](const auto &x, const auto &y) { return std::get<0>(x) > std::get<0>(y); });
+    int refused = 0;
+    bool found = false;
+    size_t bi = 0, bj = 0;
+    for (const auto &[score, i, j] : pairs) {
+      TrackerSeed candidate;
+      try {
+        candidate.lines = {seedSegment(lines_[i]), seedSegment(lines_[j])};
+      } catch (const DetectionFailed &) {
+        if (!hint.accept) throw;  // as before: the best pair on the border is reported
+        continue;
+      }
+      if (hint.accept && !hint.accept(candidate)) {
+        ++refused;
+        continue;
+      }
+      bi = i, bj = j, found = true;
+      break;
+    }
+    if (!found && refused)
+      throw DetectionFailed("no pair of near-parallel edges that looks like the cylinder (" + std::to_string(refused) +
+                            " refused by their appearance)");
+    if (!found)
       throw DetectionFailed(hint.empty() ? "no pair of near-parallel edges found (the two limbs of a cylinder)"
                                          : "no pair of near-parallel edges where the cylinder was expected");
+    if (refused) record["refused_by_appearance"] = refused;
     const DetectedLine &l1 = takeLine(bi), &l2 = takeLine(bj);
     seed.lines.push_back(seedSegment(l1));
     seed.lines.push_back(seedSegment(l2));
@@ -230,6 +259,7 @@ TrackerSeed Detector::findQuadrilateral(const DetectionHint &hint, std::string &
       double cu = 0, cv = 0;
       for (const auto &c : q) cu += c.get_u() / 4, cv += c.get_v() / 4;
       if (!inRoi(hint, cu, cv)) continue;
+      if (hint.accept && !hint.accept(seedFromCorners(q))) continue;
       quadrilateral_taken_[k] = true;
       nlohmann::json corners = nlohmann::json::array();
       for (const auto &c : q) corners.push_back({c.get_u(), c.get_v()});

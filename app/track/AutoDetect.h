@@ -14,6 +14,7 @@
 // Detector: what a primitive took is not offered to the next ones.
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -66,6 +67,9 @@ struct DetectionHint {
   std::optional<ImageMeasurement> predicted; ///< normalised, in the camera below
   vpCameraParameters cam;
   double gate_px = 40;  ///< farthest accepted distance to the prediction or to the near points
+  /// After a loss: whether a candidate looks like the lost primitive (its
+  /// tracker's appearance); one it refuses is skipped, the next tried.
+  std::function<bool(const TrackerSeed &)> accept;
   bool empty() const { return near.empty() && !roi && !predicted; }
 };
 

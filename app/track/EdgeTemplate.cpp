@@ -39,7 +39,13 @@ double EdgeTemplate::blurred(size_t blur_index, double t) const {
 }
 
 std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int half, double reach) const {
-  const int n = 2 * half + 1;
+  return match(profile, -half, half, reach);
+}
+
+std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int first_t, int last_t,
+                                                       double reach) const {
+  const int n = last_t - first_t + 1;
+  if (n < 3) return std::nullopt;
   double mean_p = 0;
   for (int k = 0; k < n; ++k) mean_p += profile[k];
   mean_p /= n;
@@ -47,19 +53,19 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
   for (int k = 0; k < n; ++k) var_p += (profile[k] - mean_p) * (profile[k] - mean_p);
   // The residual of the best gain and level for one shift and blur (a linear
   // least-squares fit in closed form); +inf for a negative gain.
-  double model[256];
+  double model[256], gain = 0;
   if (n > 256) return std::nullopt;
   auto residual = [&](size_t blur, double offset) {
     double mean_m = 0;
     const double shifted = offset * kPerPixel;
     const long whole = std::lround(shifted);
     const std::vector<double> &table = blurred_[blur];
-    const long first = kCentre - half * kPerPixel - whole, last = first + 2 * half * kPerPixel;
+    const long first = kCentre + first_t * kPerPixel - whole, last = first + (n - 1) * kPerPixel;
     if (std::fabs(shifted - whole) < 1e-9 && first >= 0 && last < static_cast<long>(table.size())) {
       // On the template's own samples (the coarse stages): no interpolation.
       for (int k = 0; k < n; ++k) mean_m += model[k] = table[first + k * kPerPixel];
     } else {
-      for (int k = 0; k < n; ++k) mean_m += model[k] = blurred(blur, (k - half) - offset);
+      for (int k = 0; k < n; ++k) mean_m += model[k] = blurred(blur, (first_t + k) - offset);
     }
     mean_m /= n;
     double cov = 0, var_m = 0;
@@ -68,18 +74,19 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
       cov += dm * (profile[k] - mean_p), var_m += dm * dm;
     }
     if (!(var_m > 0) || cov <= 0) return std::numeric_limits<double>::infinity();
+    gain = cov / var_m;
     return var_p - cov * cov / var_m;
   };
   struct Best {
     size_t blur = 0;
-    double offset = 0, sse = std::numeric_limits<double>::infinity();
+    double offset = 0, sse = std::numeric_limits<double>::infinity(), gain = 0;
   } best;
   auto search = [&](long b_lo, long b_hi, long b_step, double o_lo, double o_hi, double o_step) {
     b_lo = std::max(b_lo, 0L), b_hi = std::min(b_hi, static_cast<long>(blurred_.size()) - 1);
     for (long blur = b_lo; blur <= b_hi; blur += b_step)
       for (double offset = std::max(-reach, o_lo); offset <= std::min(reach, o_hi) + 1e-9; offset += o_step) {
         const double sse = residual(static_cast<size_t>(blur), offset);
-        if (sse < best.sse) best = {static_cast<size_t>(blur), offset, sse};
+        if (sse < best.sse) best = {static_cast<size_t>(blur), offset, sse, gain};
       }
   };
   // Coarse to fine: blurs 1 px and offsets 0.5 px apart, then 0.5 px and
@@ -95,7 +102,8 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
   search(static_cast<long>(coarse.blur) - 1, static_cast<long>(coarse.blur) + 1, 1, coarse.offset - 0.25,
          coarse.offset + 0.25, 0.05);
   if (std::fabs(best.offset) > reach - 0.1 || best.blur + 1 >= blurred_.size()) return std::nullopt;  // at a bound
-  return Match{best.offset, best.blur * kBlurStepPx, std::sqrt(best.sse / n)};
+  return Match{best.offset, best.blur * kBlurStepPx, std::sqrt(best.sse / n), best.gain,
+               var_p > 0 ? std::sqrt(best.sse / var_p) : 0.0};
 }
 
 }  // namespace primservo

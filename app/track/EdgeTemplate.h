@@ -18,7 +18,7 @@ namespace primservo {
 class EdgeTemplate {
  public:
   /// Samples per pixel of the learnt profile, and its half-width (px).
-  static constexpr int kPerPixel = 4, kHalfWidth = 24;
+  static constexpr int kPerPixel = 4, kHalfWidth = 32;
   /// The blurs tried: 0 … kMaxBlurPx px in steps of kBlurStepPx.
   static constexpr double kMaxBlurPx = 12.0, kBlurStepPx = 0.5;
 
@@ -30,12 +30,19 @@ class EdgeTemplate {
     double offset;  ///< px along the normal from the profile's centre to the edge
     double blur;    ///< the box blur's length that fits (px)
     double rms;     ///< residual of the fit (grey levels)
+    double gain;    ///< the profile's contrast over the template's
+    /// The residual over the profile's own spread, √(1 − R²): 0 for the same
+    /// appearance, 1 for nothing in common.
+    double mismatch;
   };
   /// The shift and blur that best fit `profile` (samples at t = −half … half,
   /// one per pixel) as gain × (the template shifted and blurred) + level:
   /// offsets within ±reach px, blurs up to kMaxBlurPx. Nothing when the best
   /// fit has the opposite contrast or lies at a bound of the search.
   std::optional<Match> match(const double *profile, int half, double reach) const;
+  /// The same on a window that need not be centred: samples at t = first …
+  /// last (a profile cut by the image border).
+  std::optional<Match> match(const double *profile, int first, int last, double reach) const;
 
  private:
   /// The template box-blurred over blur_index × kBlurStepPx px, at t (px).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <visp3/core/vpPixelMeterConversion.h>
@@ -18,6 +19,7 @@ constexpr int kStretchHalf = 10;    // a stretch's profile: ±10 px across the l
 constexpr int kSitesPerStretch = 6, kMinSitesPerStretch = 4;
 constexpr int kProfilesAround = 2;
 constexpr int kLearnProfiles = 200, kStretchProfiles = 60;
+constexpr int kCompareHalf = 28, kMinCompareHalf = 6;  // px either side a re-detected candidate is compared over
 constexpr double kProfileSpacingPx = 1.0;
 constexpr int kMinStretches = 3, kMaxStretches = 6;
 constexpr size_t kMinTemplateSites = 6;
@@ -202,6 +204,36 @@ std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, c
     if (largest_offset < kSettledPx) break;
   }
   return current;
+}
+
+std::optional<EdgeTemplate::Match> compareWithTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                                       const ImageLine &line, const std::vector<vpImagePoint> &sites,
+                                                       const EdgeTemplate &edge) {
+  const PixelLine across = toPixels(cam, line);
+  const int W = kCompareHalf, n = 2 * W + 1;
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  for (const auto &site : sites) {
+    const vpImagePoint foot = across.foot(site);
+    for (int t = -W; t <= W; ++t) {
+      vpImagePoint at;
+      at.set_uv(foot.get_u() + t * across.c, foot.get_v() + t * across.s);
+      double value = 0;
+      if (readNormalProfile(I, at, across.c, across.s, 0, 0, BeyondBorder::refuse, &value)) sum[t + W] += value, ++count[t + W];
+    }
+  }
+  // The window about the line where most profiles are in the image.
+  const int enough = std::max(3, static_cast<int>(sites.size()) / 2);
+  if (count[W] < enough) return std::nullopt;
+  int first = 0, last = 0;
+  while (first > -W && count[first - 1 + W] >= enough) --first;
+  while (last < W && count[last + 1 + W] >= enough) ++last;
+  if (first > -kMinCompareHalf || last < kMinCompareHalf) return std::nullopt;
+  std::vector<double> mean;
+  for (int t = first; t <= last; ++t) mean.push_back(sum[t + W] / count[t + W]);
+  if (auto fit = edge.match(mean.data(), first, last, kReachPx)) return fit;
+  // Judged, and nothing alike: the contrast the other way, or the edge out of reach.
+  return EdgeTemplate::Match{0, 0, 0, 0, std::numeric_limits<double>::infinity()};
 }
 
 }  // namespace primservo

@@ -38,4 +38,15 @@ std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, c
                                               const ImageLine &line, const std::vector<vpImagePoint> &sites,
                                               const EdgeTemplate &edge);
 
+/// How `edge` fits the line near `line` across its whole width (±20 px, less
+/// where the image border cuts the profiles): the mean profile across the line
+/// at `sites` matched to the template. What re-detection asks of a candidate:
+/// a parallel bar or another object's edge may fit within the few pixels of a
+/// stretch, not over the template's width. Nothing when too little of the
+/// profile is in the image to judge; an infinite mismatch when the template
+/// fits nowhere within reach (the contrast the other way, another edge).
+std::optional<EdgeTemplate::Match> compareWithTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                                       const ImageLine &line, const std::vector<vpImagePoint> &sites,
+                                                       const EdgeTemplate &edge);
+
 }  // namespace primservo

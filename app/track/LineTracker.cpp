@@ -8,11 +8,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/me/vpMeLine.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureLine.h>
@@ -38,6 +40,10 @@ constexpr double kSupportPx = 1.0;  // an edge point this near a line supports i
 constexpr double kMaxTemplateShiftPx = 4.0, kSharpMotionPx = 3.0, kBlurredPx = 1.5, kFollowPx = 0.5;
 constexpr double kRelearnShiftPx = 3.0;
 constexpr int kRelearnFrames = 10;
+// A re-detected candidate is the lost line when its profile's mismatch to the
+// line's template is under kMaxMismatch (√(1 − R²)) and its contrast within
+// a factor kMaxGainRatio of the template's.
+constexpr double kMaxMismatch = 0.35, kMaxGainRatio = 2.5;
 
 vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
   // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
@@ -151,6 +157,44 @@ class LinesTracker : public PrimitiveTracker {
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
+
+  /// Each candidate line must fit one of the lines' templates over its whole
+  /// width (compareWithTemplate): the same contrast, and a profile the
+  /// template explains (mismatch under kMaxMismatch, contrast within a factor
+  /// kMaxGainRatio). Nothing when no template could judge any of them.
+  std::optional<bool> resembles(const vpImage<unsigned char> &I, const TrackerSeed &candidate) const override {
+    if (candidate.lines.size() != count_) return std::nullopt;
+    bool judged = false;
+    for (const auto &segment : candidate.lines) {
+      const ImageLine line = lineThrough(segment[0], segment[1]);
+      std::vector<vpImagePoint> sites;
+      const double length = vpImagePoint::distance(segment[0], segment[1]);
+      const int count = std::max(2, static_cast<int>(length / settings_.sample_step));
+      for (int i = 0; i <= count; ++i) {
+        vpImagePoint p;
+        p.set_uv(segment[0].get_u() + (segment[1].get_u() - segment[0].get_u()) * i / count,
+                 segment[0].get_v() + (segment[1].get_v() - segment[0].get_v()) * i / count);
+        sites.push_back(p);
+      }
+      std::optional<double> best;  // the smallest mismatch over the templates that could judge
+      for (size_t k = 0; k < count_; ++k) {
+        if (!templates_[k]) continue;
+        // Across the line the way the template was learnt: its contrast has a side.
+        ImageLine aligned = line;
+        alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
+        const auto fit = compareWithTemplate(I, cam_, aligned, sites, *templates_[k]);
+        if (!fit) continue;
+        const bool contrast_alike = fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio;
+        const double mismatch = contrast_alike ? fit->mismatch : std::numeric_limits<double>::infinity();
+        if (!best || mismatch < *best) best = mismatch;
+      }
+      if (!best) continue;  // too little of it in view to say
+      judged = true;
+      if (*best > kMaxMismatch) return false;
+    }
+    if (!judged) return std::nullopt;
+    return true;
+  }
 
   void draw(vpImage<vpRGBa> &I, const vpColor &color) const override {
     const double reach = 2.0 * (I.getWidth() + I.getHeight()) / cam_.get_px();
@@ -353,6 +397,17 @@ class LinesTracker : public PrimitiveTracker {
   size_t support(const ImageLine &line, const std::vector<vpImagePoint> &points) const {
     const LineDistance to(cam_, line);
     return static_cast<size_t>(std::count_if(points.begin(), points.end(), [&](const vpImagePoint &p) { return to(p) <= kSupportPx; }));
+  }
+
+  /// The line through two pixels (normalised).
+  ImageLine lineThrough(const vpImagePoint &a, const vpImagePoint &b) const {
+    double xa = 0, ya = 0, xb = 0, yb = 0;
+    vpPixelMeterConversion::convertPoint(cam_, a, xa, ya);
+    vpPixelMeterConversion::convertPoint(cam_, b, xb, yb);
+    ImageLine l;
+    l.theta = std::atan2(xb - xa, -(yb - ya));  // the normal (−dy, dx)
+    l.rho = xa * std::cos(l.theta) + ya * std::sin(l.theta);
+    return l;
   }
 
   /// Largest distance (pixels) between two lines over the segment in view.

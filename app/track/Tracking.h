@@ -72,6 +72,15 @@ class PrimitiveTracker {
   virtual void draw(vpImage<vpRGBa> &I, const vpColor &color) const = 0;
   /// How often the tracker was restarted from its own refined fit (ViSP's stray).
   virtual unsigned restarts() const { return 0; }
+  /// Whether a candidate of re-detection looks like what this tracker followed
+  /// before it lost it (a line's edge across its width, as learnt on sharp
+  /// frames): a parallel bar where the line was last seen is another object.
+  /// Nothing when the tracker keeps no appearance (ellipses, dots) or cannot
+  /// judge the candidate (its profiles out of the image).
+  virtual std::optional<bool> resembles(const vpImage<unsigned char> &I, const TrackerSeed &candidate) const {
+    (void)I, (void)candidate;
+    return std::nullopt;
+  }
 };
 
 /// The line x cos θ + y sin θ = ρ (normalised) as the segment between the

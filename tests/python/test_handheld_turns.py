@@ -8,7 +8,10 @@ and loses the object (issue 8, points 1 and 4). Two harness specs
   turns back, so that from frame 8 the constant-velocity prediction runs away from the
   cylinder while the cylinder is back where it was last seen.
 - handheld_line_leaves.yaml: the tracked edge leaves the view for good beside a parallel bar
-  of the same contrast, which stays in view: re-detection must not take the bar for it."""
+  of the same contrast, which stays in view: re-detection must not take the bar for it.
+- handheld_line_bar_in_its_place.yaml: the edge is lost near the border when the camera
+  turns back, and the bar's far edge (the same contrast) later passes where the edge was last
+  seen: it is refused by its appearance across it (the line's edge template), not by where it is."""
 import json
 import math
 
@@ -25,7 +28,7 @@ def sequences(tmp_path_factory):
     from primservo_harness.generate import generate
     base = tmp_path_factory.mktemp("turns")
     return {n: generate(SPECS / f"handheld_{n}.yaml", base / n, workers=2)["out"]
-            for n in ("cylinder_turn_back", "line_leaves")}
+            for n in ("cylinder_turn_back", "line_leaves", "line_bar_in_its_place")}
 
 
 def run(exe, seq, out):
@@ -80,3 +83,16 @@ def test_an_edge_that_leaves_beside_a_parallel_bar_is_not_re_detected_on_the_bar
     gone = [i for i in range(len(log)) if visible[i] == 0]
     assert gone and all(tracked[i] == 0 for i in gone)
     assert "not recovered" in proc.stderr and proc.returncode == 3, proc.returncode
+
+
+def test_a_bar_that_passes_where_a_lost_edge_was_last_seen_is_refused_by_its_appearance(primservo_exe, sequences,
+                                                                                      tmp_path):
+    proc, log, truth, summary = run(primservo_exe, sequences["line_bar_in_its_place"], tmp_path / "run")
+    tracked = [i for i in range(len(log)) if log.col("tracked")[i] == 1]
+    assert len(tracked) >= 20, proc.stderr
+    # Every tracked row is on the board's edge: none on the bar (before the appearance check
+    # the bar's edge was taken at frame 31 and tracked to the end, 58 px off).
+    for i in tracked:
+        d_rho, d_theta = line_errors(log, truth, i, 0)
+        assert d_rho < 1.0 and d_theta < 0.5, (i, d_rho, d_theta, proc.stderr)
+    assert all(d.get("near") != "last_seen" for d in summary["detected"]), summary["detected"]
