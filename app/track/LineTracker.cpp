@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
@@ -107,13 +108,22 @@ class LinesTracker : public PrimitiveTracker {
           guide.predicted && guide.predicted->lines.size() == count_ ? guide.predicted->lines[k] : before.lines[k];
       vpImagePoint a, b;
       lines_[k]->getExtremities(a, b);
-      // The prediction out of view is a loss even when the line was in view
-      // before: searching around the old place then takes the next edge with
-      // its contrast (a parallel bar) for a line that left.
+      // The prediction out of view while the line was in view: the camera may
+      // have turned back at the border, the constant-velocity prediction
+      // overshooting. Only where the line was is searched then, and what is
+      // found must look like the line across its width (its edge template):
+      // the next edge with its contrast there (a parallel bar beside a line
+      // that left) is a loss, not the line.
       auto segment = projectOnLine(cam_, predicted, a, b);
-      if (!clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) ||
-          vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
-        throw TrackingLost("line " + std::to_string(k) + ": out of view");
+      const bool predicted_in_view = clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) &&
+                                     vpImagePoint::distance(segment[0], segment[1]) >= kMinVisibleLinePx;
+      const bool judge_by_looks = !predicted_in_view && templates_[k].has_value();
+      if (!predicted_in_view) {
+        segment = projectOnLine(cam_, before.lines[k], a, b);
+        if (!judge_by_looks || !clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) ||
+            vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
+          throw TrackingLost("line " + std::to_string(k) + ": out of view");
+      }
       visible_px_[k] = vpImagePoint::distance(segment[0], segment[1]);
       // Where to search, in turn, until a fit holds: around the prediction;
       // around where the line was (the camera turned back: a constant-velocity
@@ -121,14 +131,18 @@ class LinesTracker : public PrimitiveTracker {
       // same with the contrast let change as much as a sudden change of motion
       // blur changes it. The sites keep their contrast sign in all of them (an
       // edge of the opposite contrast is not this one).
-      const struct {
+      struct Attempt {
         const ImageLine *target;
         unsigned range;
         Contrast contrast;
-      } attempts[] = {{&predicted, guide.range, Contrast::steady},
-                      {&before.lines[k], std::max(guide.range, static_cast<unsigned>(settings_.range) * 2), Contrast::steady},
-                      {&predicted, guide.retry_range, Contrast::steady},
-                      {&predicted, guide.retry_range, Contrast::blur_changed}};
+      };
+      const unsigned back_range = std::max(guide.range, static_cast<unsigned>(settings_.range) * 2);
+      const std::vector<Attempt> attempts =
+          predicted_in_view ? std::vector<Attempt>{{&predicted, guide.range, Contrast::steady},
+                                                   {&before.lines[k], back_range, Contrast::steady},
+                                                   {&predicted, guide.retry_range, Contrast::steady},
+                                                   {&predicted, guide.retry_range, Contrast::blur_changed}}
+                            : std::vector<Attempt>{{&before.lines[k], back_range, Contrast::steady}};
       const vpMeLine snapshot(*lines_[k]);
       std::string failure;
       bool held = false, first = true;
@@ -142,6 +156,9 @@ class LinesTracker : public PrimitiveTracker {
           lines_[k]->track(I);
           measureLine(I, k);
           judgeLine(k);
+          if (judge_by_looks && !looksLikeItself(I, k))
+            throw TrackingLost("line " + std::to_string(k) +
+                               ": out of view (predicted; what lies where it was does not look like it)");
           learnTemplate(I, k);
           followMeasurement(k);
           held = true;
@@ -397,6 +414,17 @@ class LinesTracker : public PrimitiveTracker {
   size_t support(const ImageLine &line, const std::vector<vpImagePoint> &points) const {
     const LineDistance to(cam_, line);
     return static_cast<size_t>(std::count_if(points.begin(), points.end(), [&](const vpImagePoint &p) { return to(p) <= kSupportPx; }));
+  }
+
+  /// Whether line k as measured now fits its own template over its width
+  /// (compareWithTemplate), as a re-detected candidate must.
+  bool looksLikeItself(const vpImage<unsigned char> &I, size_t k) const {
+    if (!templates_[k]) return true;
+    ImageLine aligned = measurement_.lines[k];
+    alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
+    const auto fit = compareWithTemplate(I, cam_, aligned, inliers_, *templates_[k]);
+    if (!fit) return true;  // too little of it in view to say
+    return fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio && fit->mismatch <= kMaxMismatch;
   }
 
   /// The line through two pixels (normalised).
