@@ -43,7 +43,9 @@ def _reference(a):
 def _compare(a):
     from pathlib import Path
     from .compare import compare, format_markdown
-    table = format_markdown(compare(a.out, a.primservo, a.bare))
+    if a.variants < 0:
+        raise SystemExit("compare-trackers: --variants must be 0 or more")
+    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants))
     Path(a.out).mkdir(parents=True, exist_ok=True)
     (Path(a.out) / "compare.md").write_text(table + "\n")
     print(table)
@@ -140,6 +142,9 @@ def build_parser():
     m.add_argument("--out", default="out/compare", help="sequences, runs and compare.md (default out/compare)")
     m.add_argument("--primservo", default=None)
     m.add_argument("--bare", default=None, help="bare_me_track (default $BARE_ME_TRACK, then build/tools/bare_me_track)")
+    m.add_argument("--variants", type=int, default=0,
+                   help="also N variants of each hand-held spec (legs shuffled and turned, other seeds), one row each "
+                        "per primitive over all of them (default 0)")
     m.set_defaults(func=_compare)
 
     p = sub.add_parser("plot", help="the paper's panels from a run folder, or several runs overlaid")

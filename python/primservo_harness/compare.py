@@ -4,6 +4,11 @@ moving edges set as ViSP's tutorials set them (``tools/bare_me_track``: range 25
 same sequences: the harness's hand-held ones (generated under OUT/seq) and the real ones of
 Debian's visp-images-data (when installed), against their ground truth.
 
+With ``variants`` N > 0 it also makes N variants of each hand-held spec (its legs shuffled,
+each leg's direction turned by a multiple of 45°, another noise and texture seed: paths the
+trackers were not tuned on; ``variant_spec``) and adds one row per primitive and tracker over
+all of them.
+
 Per sequence and tracker: frames tracked (of the frames in the sequence), line error
 (|Δρ| in px, |Δθ| in degrees; the worst line of a cylinder) and ellipse centre error (px),
 median and max over the tracked frames, and the tracked frames further from the ground
@@ -11,8 +16,10 @@ truth than ``check.WRONG_OBJECT_PX`` (on another object).
 """
 from __future__ import annotations
 
+import copy
 import hashlib
 import os
+import random
 import shutil
 import subprocess
 from dataclasses import dataclass
@@ -77,23 +84,64 @@ def generation_stamp(spec):
     return digest.hexdigest()
 
 
+def variant_spec(name, index):
+    """Variant `index` (1, 2, …) of the shipped hand-held spec of `name`: the same scene and
+    render, its legs in another order, each turned by a multiple of 45°, the render seed
+    5000 + index. The same index gives the same variant."""
+    import yaml
+    spec = yaml.safe_load((SPECS / f"handheld_{name}.yaml").read_text())
+    rng = random.Random(f"{name}-{index}")
+    out = copy.deepcopy(spec)
+    out["name"] = f"handheld-{name}-variant-{index}"
+    legs = out["trajectory"]["segments"][0]["legs"]
+    rng.shuffle(legs)
+    for leg in legs:
+        leg[2] = (leg[2] + 45 * rng.randrange(8)) % 360
+    out["render"]["seed"] = 5000 + index
+    return out
+
+
+def _generated(folder, spec_path, generate_missing):
+    """The sequence of spec_path in folder, generated again when the spec or the harness changed."""
+    from .generate import generate
+    stamp_file = folder / "generation.sha256"
+    stamp = generation_stamp(spec_path)
+    current = (folder / "ground_truth.csv").exists() and stamp_file.exists() and stamp_file.read_text() == stamp
+    if not current:
+        if not generate_missing:
+            return None
+        shutil.rmtree(folder, ignore_errors=True)
+        generate(spec_path, folder)
+        stamp_file.write_text(stamp)
+    return folder
+
+
+def variant_sequences(out_dir, count):
+    """{primitive: [Sequence, …]}: `count` variants of each hand-held spec, under out_dir/variants."""
+    import yaml
+    found = {}
+    for n in HANDHELD:
+        for i in range(1, count + 1):
+            base = Path(out_dir) / "variants" / f"{n}_{i}"
+            base.mkdir(parents=True, exist_ok=True)
+            spec_path = base / "spec.yaml"
+            text = yaml.safe_dump(variant_spec(n, i), sort_keys=False)
+            if not spec_path.exists() or spec_path.read_text() != text:
+                spec_path.write_text(text)
+            folder = _generated(base / "seq", spec_path, True)
+            found.setdefault(n, []).append(Sequence(f"{n}-variant-{i}", folder / "task.yaml", str(folder / "image.%04d.png"),
+                                                    folder / "ground_truth.csv", len(list(folder.glob("image.*.png")))))
+    return found
+
+
 def sequences(out_dir, generate_missing=True):
     """The hand-held sequences (generated into out_dir/seq, again when their spec or the
     harness changed) and the real ones present."""
-    from .generate import generate
     seqs = []
     for n in HANDHELD:
-        folder = Path(out_dir) / "seq" / n
-        spec = SPECS / f"handheld_{n}.yaml"
-        stamp_file = folder / "generation.sha256"
-        stamp = generation_stamp(spec)
-        current = (folder / "ground_truth.csv").exists() and stamp_file.exists() and stamp_file.read_text() == stamp
-        if not current:
-            if not generate_missing:
-                continue
-            shutil.rmtree(folder, ignore_errors=True)
-            generate(spec, folder)
-            stamp_file.write_text(stamp)
+        folder = _generated(Path(out_dir) / "seq" / n, SPECS / f"handheld_{n}.yaml", generate_missing)
+        if folder is None:
+            continue
         seqs.append(Sequence(f"handheld-{n}", folder / "task.yaml", str(folder / "image.%04d.png"),
                              folder / "ground_truth.csv", len(list(folder.glob("image.*.png")))))
     for name, task, sub in REAL:
@@ -117,20 +165,42 @@ def _row_from_errors(seq, tracker, tracked_mask, frames, drho_px, dth_deg, dc_px
                int((far & t).sum()))
 
 
-def primservo_row(seq, exe, run_dir):
+@dataclass
+class Errors:
+    """Per frame of one run: tracked, line |Δρ| (px), |Δθ| (°), centre (px); NaN where none."""
+    tracked: np.ndarray
+    rho_px: np.ndarray
+    theta_deg: np.ndarray
+    centre_px: np.ndarray
+
+    @staticmethod
+    def concatenate(parts):
+        return Errors(*(np.concatenate([getattr(p, f) for p in parts]) for f in ("tracked", "rho_px", "theta_deg", "centre_px")))
+
+
+def _row(seq, tracker, errors, frames=None):
+    return _row_from_errors(seq, tracker, errors.tracked, seq.frames if frames is None else frames,
+                            errors.rho_px, errors.theta_deg, errors.centre_px)
+
+
+def primservo_errors(seq, exe, run_dir):
     """Run `primservo run` with the task's (default) tracker settings and measure it."""
     task = tf.load_task(seq.task)
     run_primservo(exe, "run", seq.task, run_dir, seq.images, extra=["-q"])
     try:
         log = L.read_run(run_dir)
     except L.LogError:
-        return Row(seq.name, "primservo (defaults)", 0, seq.frames)
+        nan = np.full(0, np.nan)
+        return Errors(np.zeros(0, bool), nan, nan, nan)
     C.with_ground_truth(log, seq.ground_truth, task.feature_names())
     names, px = task.feature_names(), task.camera.px
     drho, dth = C.line_errors_per_row(log, names)
     dc = C.centre_errors_per_row(log, names)
-    return _row_from_errors(seq, "primservo (defaults)", C.tracked_rows(log), seq.frames,
-                            drho * px, np.degrees(dth), dc * px)
+    return Errors(np.asarray(C.tracked_rows(log), bool), drho * px, np.degrees(dth), dc * px)
+
+
+def primservo_row(seq, exe, run_dir):
+    return _row(seq, "primservo (defaults)", primservo_errors(seq, exe, run_dir))
 
 
 def _bare_run(bare, kind, images, points):
@@ -145,6 +215,10 @@ def _bare_run(bare, kind, images, points):
 
 
 def bare_row(seq, bare):
+    return _row(seq, "bare ViSP (tutorial)", bare_errors(seq, bare))
+
+
+def bare_errors(seq, bare):
     """Run bare ViSP from the task's init points (a cylinder: one vpMeLine per limb)."""
     task = tf.load_task(seq.task)
     cam, prim = task.camera, task.raw["scene"][0]
@@ -169,7 +243,7 @@ def bare_row(seq, bare):
             tracked = out["tracked"] > 0 if tracked is None else tracked & (out["tracked"] > 0)
             drho = er if drho is None else np.fmax(drho, er)
             dth = et if dth is None else np.fmax(dth, et)
-        return _row_from_errors(seq, "bare ViSP (tutorial)", tracked, seq.frames, drho, dth, np.full(len(drho), np.nan))
+        return Errors(np.asarray(tracked, bool), drho, dth, np.full(len(drho), np.nan))
     out = _bare_run(bare, "ellipse", seq.images, init)
     xk, yk = ("xc", "yc") if "xc" in gt else ("x", "y")
     dc = np.full(len(out["frame"]), np.nan)
@@ -179,16 +253,42 @@ def bare_row(seq, bare):
             u, v = cam.to_pixels(gt[xk][jj], gt[yk][jj])
             dc[i] = np.hypot(out["u"][i] - u, out["v"][i] - v)
     nan = np.full(len(dc), np.nan)
-    return _row_from_errors(seq, "bare ViSP (tutorial)", out["tracked"] > 0, seq.frames, nan, nan, dc)
+    return Errors(out["tracked"] > 0, nan, nan, dc)
 
 
-def compare(out_dir, primservo=None, bare=None):
-    """Rows of the comparison on every available sequence."""
+def _in_view(seq):
+    """Frames of a generated sequence with at least half of the primitive's contour in the image."""
+    gt = L.read_log_csv(seq.ground_truth)
+    return int(np.sum(np.asarray(gt["visible"]) >= 0.5)) if "visible" in gt else seq.frames
+
+
+def _padded(errors, frames):
+    """A run's errors over every frame of its sequence (a run that stopped early: untracked after)."""
+    n = len(errors.tracked)
+    if n >= frames:
+        return Errors(errors.tracked[:frames], errors.rho_px[:frames], errors.theta_deg[:frames], errors.centre_px[:frames])
+    pad = frames - n
+    return Errors(np.concatenate([errors.tracked, np.zeros(pad, bool)]),
+                  *(np.concatenate([getattr(errors, f), np.full(pad, np.nan)]) for f in ("rho_px", "theta_deg", "centre_px")))
+
+
+def compare(out_dir, primservo=None, bare=None, variants=0):
+    """Rows of the comparison on every available sequence, then (variants > 0) one row per
+    primitive and tracker over its hand-held variants."""
     exe, bare = find_primservo(primservo), find_bare(bare)
     rows = []
     for seq in sequences(out_dir):
         rows.append(primservo_row(seq, exe, Path(out_dir) / "runs" / seq.name))
         rows.append(bare_row(seq, bare))
+    if variants > 0:
+        for name, seqs in variant_sequences(out_dir, variants).items():
+            frames = sum(s.frames for s in seqs)
+            label = Sequence(f"handheld-{name} ({len(seqs)} variants, {sum(_in_view(s) for s in seqs)} frames half in view)",
+                             seqs[0].task, "", seqs[0].ground_truth, frames)
+            ours = [_padded(primservo_errors(s, exe, Path(out_dir) / "runs" / "variants" / s.name), s.frames) for s in seqs]
+            theirs = [_padded(bare_errors(s, bare), s.frames) for s in seqs]
+            rows.append(_row(label, "primservo (defaults)", Errors.concatenate(ours)))
+            rows.append(_row(label, "bare ViSP (tutorial)", Errors.concatenate(theirs)))
     return rows
 
 

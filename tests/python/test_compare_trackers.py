@@ -91,3 +91,28 @@ def test_sequences_are_generated_again_when_their_spec_or_the_harness_changed(tm
     (specs / "handheld_line.yaml").write_text(SPEC.replace("seed: 3", "seed: 4"))
     again = M.sequences(out)
     assert not (folder / "marker").exists() and again[0].frames == 9
+
+
+def test_variants_keep_the_scene_and_change_the_path_and_seed_the_same_way_every_time():
+    shipped = yaml.safe_load((M.SPECS / "handheld_cylinder.yaml").read_text())
+    one, again, two = M.variant_spec("cylinder", 1), M.variant_spec("cylinder", 1), M.variant_spec("cylinder", 2)
+    assert one == again and one != two
+    assert one["scene"] == shipped["scene"] and one["render"]["props"] == shipped["render"]["props"]
+    legs, shipped_legs = one["trajectory"]["segments"][0]["legs"], shipped["trajectory"]["segments"][0]["legs"]
+    assert sorted((n, speed) for n, speed, _ in legs) == sorted((n, speed) for n, speed, _ in shipped_legs)
+    assert legs != shipped_legs
+    assert one["render"]["seed"] == 5001 and two["render"]["seed"] == 5002
+
+
+def test_variant_rows_count_every_frame_of_runs_that_stopped_early(tmp_path, monkeypatch):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    (specs / "handheld_line.yaml").write_text(SPEC)
+    monkeypatch.setattr(M, "SPECS", specs)
+    monkeypatch.setattr(M, "HANDHELD", ("line",))
+    found = M.variant_sequences(tmp_path / "out", 2)
+    assert [s.name for s in found["line"]] == ["line-variant-1", "line-variant-2"]
+    assert all(s.frames == 9 and s.ground_truth.exists() for s in found["line"])
+    short = M.Errors(np.array([True, True]), np.array([0.1, 0.2]), np.zeros(2), np.full(2, np.nan))
+    padded = M._padded(short, 5)
+    assert list(padded.tracked) == [True, True, False, False, False] and np.isnan(padded.rho_px[4])
