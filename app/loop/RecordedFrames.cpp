@@ -66,10 +66,15 @@ nlohmann::json event(long frame, int iteration) { return {{"frame", frame}, {"it
 /// prediction then runs away from the object, more every frame).
 enum class LostReference { predicted, last_seen };
 
+// The image speed a lost primitive is allowed since it was last seen (the
+// issue's hand-held camera: up to 25 px a frame).
+constexpr double kLostImageSpeedPx = 25;
+
 /// What points detection at the primitive: the task's near points and region
 /// at the start; after a loss the reference and the gate around it.
 DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, const vpImage<unsigned char> &I,
-                      bool after_loss, LostReference reference = LostReference::predicted) {
+                      int lost_frames, LostReference reference = LostReference::predicted) {
+  const bool after_loss = lost_frames > 0;
   DetectionHint hint;
   hint.cam = task.camera.pinhole();
   if (const auto &init = initOf(task.scene[p])) {
@@ -93,6 +98,17 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       // edge 40-80 px away is another object, not the one that left the view).
       hint.predicted = session.lastTracked(p);
       hint.gate_px = task.tracker.max_jump_px;
+      if (session.knowsAppearance(p)) {
+        // A tracker that knows the primitive's look judges every candidate, and
+        // the primitive may have moved on since it was lost (the camera turned
+        // back): the gate grows kLostImageSpeedPx a lost frame, up to twice the
+        // re-detection gate, and a candidate it cannot judge is refused.
+        hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 2 * task.tracker.redetect_gate_px);
+        hint.accept = [&session, &I, p](const TrackerSeed &candidate) {
+          const auto resembles = session.resembles(p, I, candidate);
+          return resembles && *resembles;
+        };
+      }
     }
   }
   return hint;
@@ -151,11 +167,11 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
     } else {
       try {
         try {
-          seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, I, redetect)));
+          seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, I, redetect ? lost_frames_ : 0)));
         } catch (const DetectionFailed &) {
           if (!redetect) throw;
           seeds_.push_back(detector.detect(task_.scene[p], description, record,
-                                           hintFor(task_, p, session_, I, redetect, LostReference::last_seen)));
+                                           hintFor(task_, p, session_, I, lost_frames_, LostReference::last_seen)));
           record["near"] = "last_seen";
         }
       } catch (const DetectionFailed &e) {

@@ -73,8 +73,14 @@ void ServoSession::restarted() {
 void ServoSession::track(const vpImage<unsigned char> &I) {
   for (size_t k = 0; k < trackers_.size(); ++k) {
     trackers_[k]->track(I, motion_[k].guide());
-    // A measurement far from the prediction is another edge, not fast motion.
-    motion_[k].gate(trackers_[k]->measurement(), trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker");
+    // A measurement far from the prediction is another edge, not fast motion;
+    // unless the tracker knows the primitive's look and this is it: the
+    // prediction overshot (the camera stopped or turned back).
+    try {
+      motion_[k].gate(trackers_[k]->measurement(), trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker");
+    } catch (const TrackingLost &) {
+      if (!trackers_[k]->looksLikeItself(I)) throw;
+    }
   }
   updateFeatures();
 }

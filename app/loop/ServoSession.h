@@ -57,6 +57,7 @@ class ServoSession {
   std::optional<bool> resembles(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &candidate) const {
     return trackers_.at(primitive)->resembles(I, candidate);
   }
+  bool knowsAppearance(size_t primitive) const { return trackers_.at(primitive)->knowsAppearance(); }
   /// Restarts of the trackers from their own refined fit, over the run.
   unsigned trackerRestarts() const;
 

@@ -175,6 +175,21 @@ class LinesTracker : public PrimitiveTracker {
 
   ImageMeasurement measurement() const override { return measurement_; }
 
+  /// A single line only: a cylinder's limb or a square's side out of its
+  /// gate is refused as before (on the hand-held variants, letting limbs that
+  /// looked right through put a cylinder 20-70 px off where a quarter of it
+  /// was in view).
+  bool looksLikeItself(const vpImage<unsigned char> &I) const override {
+    if (count_ != 1 || !knowsAppearance()) return false;
+    for (size_t k = 0; k < count_; ++k)
+      if (!templates_[k] || !looksLikeItself(I, k, /*unknown=*/false)) return false;
+    return true;
+  }
+
+  bool knowsAppearance() const override {
+    return std::any_of(templates_.begin(), templates_.end(), [](const auto &t) { return t.has_value(); });
+  }
+
   /// Each candidate line must fit one of the lines' templates over its whole
   /// width (compareWithTemplate): the same contrast, and a profile the
   /// template explains (mismatch under kMaxMismatch, contrast within a factor
@@ -350,6 +365,8 @@ class LinesTracker : public PrimitiveTracker {
     if (fitted)
       for (size_t i = 0; i < edges.size(); ++i)
         if (distances[i] <= inlier) inliers_.push_back(edges[i]);
+    line_inliers_.resize(count_);
+    line_inliers_[k] = inliers_;
     if (placeOnTemplate(I, k, result)) {
       const LineDistance to_result(cam_, result);
       for (size_t i = 0; i < edges.size(); ++i) distances[i] = to_result(edges[i]);
@@ -418,12 +435,13 @@ class LinesTracker : public PrimitiveTracker {
 
   /// Whether line k as measured now fits its own template over its width
   /// (compareWithTemplate), as a re-detected candidate must.
-  bool looksLikeItself(const vpImage<unsigned char> &I, size_t k) const {
-    if (!templates_[k]) return true;
+  /// `unknown`: the answer when it cannot say (no template, too little in view).
+  bool looksLikeItself(const vpImage<unsigned char> &I, size_t k, bool unknown = true) const {
+    if (!templates_[k] || k >= line_inliers_.size()) return unknown;
     ImageLine aligned = measurement_.lines[k];
     alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
-    const auto fit = compareWithTemplate(I, cam_, aligned, inliers_, *templates_[k]);
-    if (!fit) return true;  // too little of it in view to say
+    const auto fit = compareWithTemplate(I, cam_, aligned, line_inliers_[k], *templates_[k]);
+    if (!fit) return unknown;
     return fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio && fit->mismatch <= kMaxMismatch;
   }
 
@@ -454,6 +472,7 @@ class LinesTracker : public PrimitiveTracker {
   // measureLine's working buffers.
   std::vector<double> strengths_, distances_, sorted_;
   std::vector<vpImagePoint> edges_, inliers_, consensus_;
+  std::vector<std::vector<vpImagePoint>> line_inliers_;  // each line's inliers_ this frame
   // Each line's edge template (learnt on a sharp frame), frames since, the lines of the frame before.
   std::vector<std::optional<EdgeTemplate>> templates_;
   std::vector<int> frames_since_learnt_;

@@ -81,6 +81,13 @@ class PrimitiveTracker {
     (void)I, (void)candidate;
     return std::nullopt;
   }
+  /// Whether resembles() can judge candidates at all (the tracker learnt an appearance).
+  virtual bool knowsAppearance() const { return false; }
+  /// Whether what it measured in I looks like what it followed (false when it cannot say).
+  virtual bool looksLikeItself(const vpImage<unsigned char> &I) const {
+    (void)I;
+    return false;
+  }
 };
 
 /// The line x cos θ + y sin θ = ρ (normalised) as the segment between the

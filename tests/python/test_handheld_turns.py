@@ -96,3 +96,29 @@ def test_a_bar_that_passes_where_a_lost_edge_was_last_seen_is_refused_by_its_app
         d_rho, d_theta = line_errors(log, truth, i, 0)
         assert d_rho < 1.0 and d_theta < 0.5, (i, d_rho, d_theta, proc.stderr)
     assert all(d.get("near") != "last_seen" for d in summary["detected"]), summary["detected"]
+
+
+def test_a_line_that_turns_back_beyond_its_gate_is_kept_when_it_looks_like_itself(primservo_exe, tmp_path):
+    """compare-trackers' first hand-held line variant: at frame 7 the camera turns back and the
+    line comes out 41.5 px from its constant-velocity prediction, past the 38 px gate. It was
+    lost there and never re-detected (the motion-blurred edge gives the detector no segment);
+    the tracker now keeps a measurement out of the gate that fits the line's edge template."""
+    import yaml
+    from primservo_harness import compare as M
+    from primservo_harness.generate import generate
+    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(M.variant_spec("line", 1), sort_keys=False))
+    seq = generate(tmp_path / "spec.yaml", tmp_path / "seq", workers=2)["out"]
+    proc, log, truth, summary = run(primservo_exe, seq, tmp_path / "run")
+    assert proc.returncode == 0, proc.stderr
+    # The one loss is at frame 29, where an eighth of the line is in view (re-detected at 30).
+    assert [e["frame"] for e in summary["losses"]] == [29], summary["losses"]
+    assert truth["visible"][29] < 0.2
+    tracked = log.col("tracked")
+    for i in range(len(log)):
+        if i == 29:
+            continue
+        assert tracked[i] == 1, i
+        d_rho, d_theta = line_errors(log, truth, i, 0)
+        # Within the issue's bounds while most of the line is in view; half of it at frame 28.
+        bound = (0.5, 0.2) if truth["visible"][i] > 0.7 else (1.0, 1.0)
+        assert d_rho < bound[0] and d_theta < bound[1], (i, d_rho, d_theta)
