@@ -33,13 +33,14 @@ TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu
 # centres the template, places it 0.3-0.4 px outside; fast frames add their scatter); before
 # the blurred-edge refinement they were 1.98 px / 0.71° and 2.81 px / 1.43°. The sphere 0.99 px,
 # the issue's 1 px, since a sphere cut by the border is fitted as a sphere (1.36 px before).
-# The square's side in mire-2 is at times 75-90 px long between its corners: one frame of
-# 501 (237) is 0.58 px / 0.71° off the reference, a one-frame blip of the tracker's angle
-# (the reference is smooth there); the median frame is within 0.1 px. The real line's last
+# The square's side in mire-2 is at times 75-90 px long between its corners: its worst frame
+# was 0.58 px / 0.71° off the reference (237, a one-frame blip of the tracker's angle) before
+# lines were placed by their edge templates, 0.25 px / 0.22° since; the median frame is within
+# 0.1 px. The real line's last
 # frames show 57-66 px of it (it leaves the view): from automatic detection frame 32 is
 # 0.22° off the reference (0.11 px at the ends of what is in view), where the reference's
 # own angle jumps by 0.8° between frames 31 and 33.
-TOL_REAL_WORST = {"square_edge": {"line_px": 0.75, "line_deg": 1.0}, "line": {"line_deg": 0.25}}
+TOL_REAL_WORST = {"square_edge": {"line_px": 0.5, "line_deg": 0.3}, "line": {"line_deg": 0.25}}
 TOL_HANDHELD_WORST = {
     "line": {"line_px": 0.5, "line_deg": 0.2, "mu_rel": 0.08},
     "cylinder": {"line_px": 0.75, "line_deg": 0.3, "mu_rel": 0.08},
