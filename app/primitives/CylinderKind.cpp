@@ -48,7 +48,7 @@ class CylinderBlock : public FeatureBlock {
   }
   ImageMeasurement projectGeometry(const vpHomogeneousMatrix &cMo) override {
     const auto v = fromGeometry(cMo);
-    return {{{v[0], v[1]}, {v[2], v[3]}}, std::nullopt};
+    return {{{v[0], v[1]}, {v[2], v[3]}}, std::nullopt, {}};
   }
   void setCurrentFromImage(const ImageMeasurement &m) override {
     expectLines(m, 2, "a cylinder");

@@ -42,7 +42,7 @@ class SphereBlock : public FeatureBlock {
     sphere_.track(cMo);
     SphereFeature s;
     s.buildFrom(sphere_);
-    return {{}, ImageEllipse{s.getXc(), s.getYc(), s.get_n20(), s.get_n11(), s.get_n02()}};
+    return {{}, ImageEllipse{s.getXc(), s.getYc(), s.get_n20(), s.get_n11(), s.get_n02()}, {}};
   }
   void setCurrentFromImage(const ImageMeasurement &m) override {
     if (!m.ellipse) throw std::invalid_argument("a sphere needs a tracked ellipse");
