@@ -9,9 +9,10 @@ and loses the object (issue 8, points 1 and 4). Two harness specs
   cylinder while the cylinder is back where it was last seen.
 - handheld_line_leaves.yaml: the tracked edge leaves the view for good beside a parallel bar
   of the same contrast, which stays in view: re-detection must not take the bar for it.
-- handheld_line_bar_in_its_place.yaml: the edge is lost near the border when the camera
-  turns back, and the bar's far edge (the same contrast) later passes where the edge was last
-  seen: it is refused by its appearance across it (the line's edge template), not by where it is."""
+- handheld_line_bar_in_its_place.yaml: the camera turns back at the border and the
+  prediction leaves the view while the edge is in it; the bar's far edge (the same contrast)
+  later passes where the edge was. The edge is kept (searched where it was, and it looks like
+  itself across its width); it used to be lost there and the bar taken for it."""
 import json
 import math
 
@@ -79,19 +80,21 @@ def test_an_edge_that_leaves_beside_a_parallel_bar_is_not_re_detected_on_the_bar
         d_rho, d_theta = line_errors(log, truth, i, 0)
         assert d_rho < 1.0 and d_theta < 0.5, (i, d_rho, d_theta, proc.stderr)
     # Gone for good from frame 33: nothing is tracked there (the bar, 35 px from where the
-    # edge was last seen, is refused), and the run says the loss was not recovered.
+    # edge was last seen, inside the last-seen gate, which grows 25 px a lost frame, is refused
+    # by its appearance across it), and the run says the loss was not recovered.
     gone = [i for i in range(len(log)) if visible[i] == 0]
     assert gone and all(tracked[i] == 0 for i in gone)
     assert "not recovered" in proc.stderr and proc.returncode == 3, proc.returncode
 
 
-def test_a_bar_that_passes_where_a_lost_edge_was_last_seen_is_refused_by_its_appearance(primservo_exe, sequences,
-                                                                                      tmp_path):
+def test_an_edge_kept_through_a_turn_back_at_the_border_and_never_the_bar_that_passes_there(primservo_exe, sequences,
+                                                                                         tmp_path):
     proc, log, truth, summary = run(primservo_exe, sequences["line_bar_in_its_place"], tmp_path / "run")
     tracked = [i for i in range(len(log)) if log.col("tracked")[i] == 1]
     assert len(tracked) >= 20, proc.stderr
     # Every tracked row is on the board's edge: none on the bar (before the appearance check
-    # the bar's edge was taken at frame 31 and tracked to the end, 58 px off).
+    # the edge was lost at frame 24, the bar's edge taken at frame 31 and tracked to the end,
+    # 58 px off).
     for i in tracked:
         d_rho, d_theta = line_errors(log, truth, i, 0)
         assert d_rho < 1.0 and d_theta < 0.5, (i, d_rho, d_theta, proc.stderr)

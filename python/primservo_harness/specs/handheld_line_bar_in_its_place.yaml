@@ -1,9 +1,11 @@
 # Hand-held camera (25 Hz) in front of the edge of a bright board, a bright bar 4 cm wide
 # parallel to it 11.5 cm away (a distractor with the same contrast on its far side): near the
-# right border the camera overshoots and turns back (frame 24), the constant-velocity
-# prediction leaves the view and the edge is lost; from frame 31 the bar's far edge passes
-# where the edge was last seen. Within a few pixels across it the bar's edge looks like the
-# board's; over the edge template's width it does not. Nothing may be tracked on the bar.
+# right border the camera overshoots and turns back (frame 24) and the constant-velocity
+# prediction leaves the view while the edge is still in it; from frame 31 the bar's far edge
+# passes where the edge was at frame 23. The edge was lost at frame 24 and the bar's edge,
+# which within a few pixels across it looks like the board's, taken at frame 31 (58 px off
+# to the end). Now the edge is searched where it was and kept because it looks like itself
+# over its template's width; nothing may be tracked on the bar.
 # tests/python/test_handheld_turns.py runs `primservo run` on it with the default settings.
 name: handheld-line-bar-in-its-place
 camera: {px: 480, py: 480, u0: 192, v0: 144, width: 384, height: 288}
