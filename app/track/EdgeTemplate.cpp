@@ -38,14 +38,18 @@ double EdgeTemplate::blurred(size_t blur_index, double t) const {
   return interpolate(blurred_[blur_index], t * kPerPixel + kCentre);
 }
 
-std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int half, double reach) const {
-  return match(profile, -half, half, reach);
+std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int half, double reach,
+                                                       double max_blur) const {
+  return match(profile, -half, half, reach, max_blur);
 }
 
-std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int first_t, int last_t,
-                                                       double reach) const {
+std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, int first_t, int last_t, double reach,
+                                                       double max_blur) const {
   const int n = last_t - first_t + 1;
   if (n < 3) return std::nullopt;
+  // The blurs tried: indices 0 … blurs − 1 (the caller's bound below the table's).
+  const long table_blurs = static_cast<long>(blurred_.size());
+  const long blurs = std::clamp(static_cast<long>(std::floor(max_blur / kBlurStepPx + 1e-9)) + 1, 1L, table_blurs);
   double mean_p = 0;
   for (int k = 0; k < n; ++k) mean_p += profile[k];
   mean_p /= n;
@@ -82,7 +86,7 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
     double offset = 0, sse = std::numeric_limits<double>::infinity(), gain = 0;
   } best;
   auto search = [&](long b_lo, long b_hi, long b_step, double o_lo, double o_hi, double o_step) {
-    b_lo = std::max(b_lo, 0L), b_hi = std::min(b_hi, static_cast<long>(blurred_.size()) - 1);
+    b_lo = std::max(b_lo, 0L), b_hi = std::min(b_hi, blurs - 1);
     for (long blur = b_lo; blur <= b_hi; blur += b_step)
       for (double offset = std::max(-reach, o_lo); offset <= std::min(reach, o_hi) + 1e-9; offset += o_step) {
         const double sse = residual(static_cast<size_t>(blur), offset);
@@ -93,7 +97,8 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
   // 0.25 px about the best, then offsets 0.05 px apart. The residual is smooth
   // over a pixel or more (an edge is that wide): no minimum falls between.
   const long per_px = static_cast<long>(std::lround(1.0 / kBlurStepPx));
-  search(0, static_cast<long>(blurred_.size()) - 1, per_px, -reach, reach, 0.5);
+  search(0, blurs - 1, per_px, -reach, reach, 0.5);
+  if (blurs > 1 && (blurs - 1) % per_px != 0) search(blurs - 1, blurs - 1, 1, -reach, reach, 0.5);  // the bound itself
   if (!std::isfinite(best.sse)) return std::nullopt;
   Best coarse = best;
   search(static_cast<long>(coarse.blur) - per_px, static_cast<long>(coarse.blur) + per_px, 1, coarse.offset - 0.5,
@@ -101,7 +106,8 @@ std::optional<EdgeTemplate::Match> EdgeTemplate::match(const double *profile, in
   coarse = best;
   search(static_cast<long>(coarse.blur) - 1, static_cast<long>(coarse.blur) + 1, 1, coarse.offset - 0.25,
          coarse.offset + 0.25, 0.05);
-  if (std::fabs(best.offset) > reach - 0.1 || best.blur + 1 >= blurred_.size()) return std::nullopt;  // at a bound
+  // At a bound of the search (the table's widest blur; the caller's bound is physical: kept).
+  if (std::fabs(best.offset) > reach - 0.1 || static_cast<long>(best.blur) + 1 >= table_blurs) return std::nullopt;
   return Match{best.offset, best.blur * kBlurStepPx, std::sqrt(best.sse / n), best.gain,
                var_p > 0 ? std::sqrt(best.sse / var_p) : 0.0};
 }

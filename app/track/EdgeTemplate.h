@@ -37,12 +37,16 @@ class EdgeTemplate {
   };
   /// The shift and blur that best fit `profile` (samples at t = −half … half,
   /// one per pixel) as gain × (the template shifted and blurred) + level:
-  /// offsets within ±reach px, blurs up to kMaxBlurPx. Nothing when the best
-  /// fit has the opposite contrast or lies at a bound of the search.
-  std::optional<Match> match(const double *profile, int half, double reach) const;
+  /// offsets within ±reach px, blurs up to `max_blur` px (at most kMaxBlurPx:
+  /// motion blur is no longer than the motion in the frame's exposure, so
+  /// the caller may know a smaller bound). Nothing when the best fit has the
+  /// opposite contrast or lies at a bound of the search (not at `max_blur`:
+  /// that bound is the caller's).
+  std::optional<Match> match(const double *profile, int half, double reach, double max_blur = kMaxBlurPx) const;
   /// The same on a window that need not be centred: samples at t = first …
   /// last (a profile cut by the image border).
-  std::optional<Match> match(const double *profile, int first, int last, double reach) const;
+  std::optional<Match> match(const double *profile, int first, int last, double reach,
+                             double max_blur = kMaxBlurPx) const;
 
  private:
   /// The template box-blurred over blur_index × kBlurStepPx px, at t (px).

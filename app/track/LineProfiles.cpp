@@ -146,7 +146,7 @@ std::optional<EdgeTemplate> learnEdgeTemplate(const vpImage<unsigned char> &I, c
 
 std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
                                               const ImageLine &line, const std::vector<vpImagePoint> &sites,
-                                              const EdgeTemplate &edge) {
+                                              const EdgeTemplate &edge, double max_blur) {
   if (sites.size() < static_cast<size_t>(kMinSitesPerStretch * kMinStretches)) return std::nullopt;
   const int stretches =
       std::clamp(static_cast<int>(sites.size()) / kSitesPerStretch, kMinStretches, kMaxStretches);
@@ -172,7 +172,7 @@ std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, c
       const int around = std::clamp((kStretchProfiles / static_cast<int>(m.size()) - 1) / 2, 0, kProfilesAround);
       const auto stacked = stack(I, across, sites, m, kStretchHalf, 1, around);
       if (stacked.count < kMinSitesPerStretch * (2 * around + 1)) continue;
-      const auto match = edge.match(stacked.mean.data(), kStretchHalf, kReachPx);
+      const auto match = edge.match(stacked.mean.data(), kStretchHalf, kReachPx, max_blur);
       if (!match) continue;
       largest_offset = std::max(largest_offset, std::fabs(match->offset));
       vpImagePoint at;

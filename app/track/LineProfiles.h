@@ -33,10 +33,11 @@ struct TemplateLine {
 /// order along the line, split into stretches of about six, each stretch's
 /// mean profile matched to the template (shift and blur), the line fitted
 /// through the matched points; twice, the second time across the first
-/// result. Nothing when fewer than two stretches match.
+/// result. Blurs up to `max_blur` px (EdgeTemplate::match). Nothing when
+/// fewer than two stretches match.
 std::optional<TemplateLine> matchEdgeTemplate(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
                                               const ImageLine &line, const std::vector<vpImagePoint> &sites,
-                                              const EdgeTemplate &edge);
+                                              const EdgeTemplate &edge, double max_blur = EdgeTemplate::kMaxBlurPx);
 
 /// How `edge` fits the line near `line` across its whole width (±20 px, less
 /// where the image border cuts the profiles): the mean profile across the line

@@ -40,6 +40,9 @@ constexpr double kSupportPx = 1.0;  // an edge point this near a line supports i
 // sites farther than kFollowPx from the measured line are moved onto it.
 constexpr double kMaxTemplateShiftPx = 4.0, kSharpMotionPx = 3.0, kBlurredPx = 1.5, kFollowPx = 0.5;
 constexpr double kRelearnShiftPx = 3.0;
+// The blur a template match may find beyond the line's motion since the frame
+// before: the lens's and the sampling's blur differ a little between frames.
+constexpr double kBlurSlackPx = 1.0;
 constexpr int kRelearnFrames = 10;
 // A re-detected candidate is the lost line when its profile's mismatch to the
 // line's template is under kMaxMismatch (√(1 − R²)) and its contrast within
@@ -385,10 +388,18 @@ class LinesTracker : public PrimitiveTracker {
   /// blurred shaded limb lies inside it). True when the line was replaced.
   bool placeOnTemplate(const vpImage<unsigned char> &I, size_t k, ImageLine &line) {
     if (inliers_.empty() || !templates_[k]) return false;
-    const auto matched = matchEdgeTemplate(I, cam_, line, inliers_, *templates_[k]);
+    const auto ends = projectOnLine(cam_, line, inliers_.front(), inliers_.back());
+    // Motion blur is no longer than the motion over the frame interval (the
+    // exposure is at most that long): on a slow real frame a template learnt
+    // against another background must not explain the change as 6 px of blur
+    // and move the line by one or two pixels.
+    double max_blur = EdgeTemplate::kMaxBlurPx;
+    if (previous_.size() == count_)
+      max_blur = std::min(max_blur, std::max(pixelDistance(cam_, previous_[k], ends[0]),
+                                             pixelDistance(cam_, previous_[k], ends[1])) + kBlurSlackPx);
+    const auto matched = matchEdgeTemplate(I, cam_, line, inliers_, *templates_[k], max_blur);
     if (!matched) return false;
     // The match stays near the sites' fit (it refines it; it does not move to another edge).
-    const auto ends = projectOnLine(cam_, line, inliers_.front(), inliers_.back());
     if (std::max(pixelDistance(cam_, matched->line, ends[0]), pixelDistance(cam_, matched->line, ends[1])) > kMaxTemplateShiftPx)
       return false;
     line = matched->line;

@@ -61,6 +61,32 @@ TEST(EdgeTemplate, FindsAShiftedMotionBlurredLimbItsBlurAndIgnoresGainAndLevel) 
   }
 }
 
+TEST(EdgeTemplate, ABlurBoundIsHonouredAndItsBoundKept) {
+  // The caller's bound on the blur (the line's motion since the frame before:
+  // motion blur is no longer) limits the blurs tried, and a best fit at that
+  // bound is a match, not a search at its limit. On the real tube
+  // (ViSP-images/mbt/cube) an unbounded match explained a sleeve against a
+  // still limb as 6 px of blur and put it 2.9 px off (test_footage_tracking.py).
+  const EdgeTemplate edge = sharpLimbTemplate();
+  const int half = 10;
+  std::vector<double> profile(2 * half + 1);
+  for (int k = 0; k < 2 * half + 1; ++k) profile[k] = blurredLimb(k - half, 0.7, 6.5);
+  const auto free = edge.match(profile.data(), half, 3.0);
+  ASSERT_TRUE(free);
+  EXPECT_NEAR(free->blur, 6.0, 0.75);
+  for (const double bound : {1.0, 2.5, 4.0}) {
+    const auto bounded = edge.match(profile.data(), half, 3.0, bound);
+    ASSERT_TRUE(bounded) << bound;
+    EXPECT_LE(bounded->blur, bound + 1e-9);
+    EXPECT_GT(bounded->rms, free->rms) << bound;  // the true blur fits better
+  }
+  // No bound below the table's: as before.
+  const auto same = edge.match(profile.data(), half, 3.0, EdgeTemplate::kMaxBlurPx);
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->offset, free->offset);
+  EXPECT_EQ(same->blur, free->blur);
+}
+
 TEST(EdgeTemplate, RefusesTheOppositeContrastAndAnEdgeBeyondReach) {
   const EdgeTemplate edge = sharpLimbTemplate();
   const int half = 10;
