@@ -129,13 +129,14 @@ def build_parser():
     c.set_defaults(func=_check)
 
     r = sub.add_parser("reference", help="ground truth of a real sequence by an independent OpenCV fit")
-    r.add_argument("task", help="task with one line or ellipse and its init points in the first frame")
+    r.add_argument("task", help="task with one line, ellipse or cylinder and its init points in the first frame")
     r.add_argument("--images", required=True, help="numbered pattern, e.g. 'dir/image.%%04d.pgm'")
     r.add_argument("--out", required=True, help="CSV to write")
     r.add_argument("--first", type=int, default=None)
     r.add_argument("--last", type=int, default=None)
     r.add_argument("--dark", action="store_true",
-                   help="the line is the side of a dark object on a light one (default: of a bright object)")
+                   help="the line is the side of a dark object on a light one, or the cylinder is darker than "
+                        "what lies around it (default: a bright object)")
     r.set_defaults(func=_reference)
 
     m = sub.add_parser("compare-trackers", help="primservo run (defaults) against bare ViSP moving edges on fast footage")

@@ -21,7 +21,14 @@ grey levels on the two sides, :func:`refine_along_normals`). Then:
 - an ellipse (``type: ellipse``): ``cv2.fitEllipse`` of the refined points, written as the
   task's features ``x, y, n20, n11, n02`` (ViSP's vpFeatureEllipse: centre and centred
   second moments over the area, normalised) and in pixels (``u, v, a, b, angle_deg``), with
-  ``visible`` the fraction of the fitted ellipse inside the image.
+  ``visible`` the fraction of the fitted ellipse inside the image;
+- a cylinder (``type: cylinder``, two init points on each limb): each limb followed on its
+  own, without segmentation (a dark sleeve or a textured box against a limb changes what
+  lies beside it along its length): Canny's edge pixels near the previous frame's limb
+  whose gradient has the limb's polarity, their longest straight run, refined and fitted as
+  a line's (:func:`follow_limb`); written as ``rho1, theta1, rho2, theta2`` in the order of
+  the init points, in pixels too, with each limb's fitted length ``visible1_px``,
+  ``visible2_px``. ``dark``: the tube is darker than what lies around it.
 """
 from __future__ import annotations
 
@@ -36,6 +43,9 @@ PROFILE_HALF = 7    # px sampled on each side of a contour point along its norma
 NEAR_PX = 15        # px: a dark object's line is looked for this near the previous frame's (it moves up to 10 px a frame)
 NEAR_BEYOND_PX = 30 # px: and this far beyond its ends
 LOCAL_PX = 20       # px: and its threshold is Otsu's of the pixels this near that line
+MAX_TURN_DEG = 5    # degrees: a cylinder's limb turns less than this from frame to frame
+MAX_GRADIENT_TURN_DEG = 30  # degrees: a limb's edge pixel has its gradient this near the limb's normal
+CANNY_LOW, CANNY_HIGH = 20, 60  # a limb's edges (grey levels per pixel of the smoothed frame)
 MIN_ELLIPSE_POINTS = 12  # contour points an ellipse is fitted to, at least (a dot 6 px across has 16)
 
 
@@ -111,15 +121,18 @@ def _line_normal_towards_dark(mask, p, n):
     return -n if mask[q[1], q[0]] else n
 
 
-def straight_run(pts, tol=1.5):
+def straight_run(pts, tol=1.5, direction=None):
     """The points of the longest straight part of a contour: RANSAC-like search over pairs
-    of points, the line with the most points within ``tol`` px."""
+    of points, the line with the most points within ``tol`` px; with ``direction`` (a unit
+    vector) only lines within ``MAX_TURN_DEG`` of it (a limb, not an edge crossing it)."""
     rng = np.random.default_rng(0)
     best = None
     for _ in range(300):
         i, j = rng.choice(len(pts), 2, replace=False)
         d = pts[j] - pts[i]
         if np.hypot(*d) < 20:
+            continue
+        if direction is not None and abs(d @ direction) < np.cos(np.radians(MAX_TURN_DEG)) * np.hypot(*d):
             continue
         n = np.array([-d[1], d[0]]) / np.hypot(*d)
         inl = np.abs((pts - pts[i]) @ n) < tol
@@ -231,18 +244,112 @@ def _band(shape, ends, half_width):
     return m.astype(bool)
 
 
+def limb_edge_points(img, near, inward, dark):
+    """Edge pixels of a cylinder's limb near the previous frame's line ``near`` = (point,
+    unit direction, (lo, hi)): Canny's edges within ``NEAR_PX`` of it whose gradient is
+    within ``MAX_GRADIENT_TURN_DEG`` of its normal, pointing out of a dark object (``dark``)
+    or into a bright one (``inward``: the unit normal towards the cylinder's inside)."""
+    smooth = cv2.GaussianBlur(img, (0, 0), 1.0)
+    edges = cv2.Canny(smooth, CANNY_LOW, CANNY_HIGH, L2gradient=True)
+    gu = cv2.Sobel(smooth.astype(np.float32), cv2.CV_32F, 1, 0, ksize=3)
+    gv = cv2.Sobel(smooth.astype(np.float32), cv2.CV_32F, 0, 1, ksize=3)
+    p0, d0, (lo, hi) = near
+    vs, us = np.nonzero(edges)
+    pts = np.stack([us, vs], 1).astype(float)
+    along, across = (pts - p0) @ d0, (pts - p0) @ inward
+    keep = (np.abs(across) < NEAR_PX) & (along > lo - NEAR_BEYOND_PX) & (along < hi + NEAR_BEYOND_PX)
+    g = np.stack([gu[vs, us], gv[vs, us]], 1)
+    towards = (g @ inward) * (-1.0 if dark else 1.0)  # the gradient points from dark to bright
+    keep &= towards > np.cos(np.radians(MAX_GRADIENT_TURN_DEG)) * np.linalg.norm(g, axis=1)
+    return pts[keep]
+
+
+def follow_limb(frames, init, inside, cam, dark):
+    """[(ρ, θ, visible px)] of a cylinder's limb over ``frames``, from its ``init`` segment
+    in the first frame (``inside``: a pixel inside the cylinder's image): Canny's edge pixels
+    along the previous frame's line with the limb's polarity (:func:`limb_edge_points`),
+    their longest straight run turning less than ``MAX_TURN_DEG``, refined to sub-pixel
+    along the normal (:func:`refine_along_normals`) and fitted (Huber). No segmentation:
+    what lies on either side of a limb (a dark sleeve, a textured cube, the other limb's
+    shading) changes along it."""
+    a, b = np.asarray(init, float)
+    d = (b - a) / np.hypot(*(b - a))
+    near = (a, d, (0.0, float(np.hypot(*(b - a)))))
+    theta_ref = line_features(a, b - a, cam)[1]
+    out = []
+    for number, img in frames:
+        p0, d0, _ = near
+        inward = np.array([-d0[1], d0[0]])
+        if (np.asarray(inside, float) - p0) @ inward < 0:
+            inward = -inward
+        pts = limb_edge_points(img, near, inward, dark)
+        try:
+            if len(pts) < 10:
+                raise ReferenceFitError("no edge of the limb's polarity near the previous line")
+            pts = straight_run(pts, direction=d0)
+            normal = inward if dark else -inward  # refine_along_normals: from the bright side to the dark one
+            refined = refine_along_normals(img, pts, np.repeat(normal[None], len(pts), 0))
+            if len(refined) < 10:
+                raise ReferenceFitError("too few sub-pixel edge points on the limb")
+        except ReferenceFitError as e:
+            raise ReferenceFitError(f"frame {number}: {e}") from None
+        vx, vy, x0, y0 = cv2.fitLine(refined.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
+        d = np.array([vx, vy], float)
+        if d @ d0 < 0:
+            d = -d
+        along = (refined - [x0, y0]) @ d
+        near = (np.array([x0, y0], float), d, (float(along.min()), float(along.max())))
+        rho, theta = line_features(near[0], d, cam, theta_ref)
+        theta_ref = theta
+        out.append((rho, theta, float(along.max() - along.min())))
+    return out
+
+
+def _cylinder_rows(prim, frames, cam, dark):
+    init = prim.get("init")
+    if not (isinstance(init, list) and len(init) == 4):
+        raise ReferenceFitError("a cylinder's reference needs its four init points (two on each limb)")
+    inside = np.mean(np.asarray(init, float), axis=0)  # between the two limbs
+    limbs = [follow_limb(frames, init[2 * i:2 * i + 2], inside, cam, dark) for i in (0, 1)]
+    rows = []
+    for (number, _), l1, l2 in zip(frames, *limbs):
+        row = {"frame": number}
+        for i, (rho, theta, visible) in ((1, l1), (2, l2)):
+            row.update({f"rho{i}": rho, f"theta{i}": theta})
+        for i, (rho, theta, visible) in ((1, l1), (2, l2)):
+            row.update({f"rho{i}_px": rho * cam.px, f"theta{i}_deg": np.degrees(theta), f"visible{i}_px": visible})
+        rows.append(row)
+    return rows
+
+
+def _write_rows(rows, out_csv):
+    out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    with open(out_csv, "w", newline="") as fh:
+        wr = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        wr.writeheader()
+        for r in rows:
+            wr.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
 def make_reference(task, frames, out_csv, dark=False):
     """Write the reference CSV of a sequence (``frames``: [(number, grey image)]) for the
-    task's only primitive (a line or an ellipse with init points); returns the rows.
-    ``dark``: the object is the dark side of the edge (a line only: a dark square's side,
-    followed from frame to frame near where it was)."""
-    if dark and task.raw["scene"][0]["type"] != "line":
-        raise ReferenceFitError("--dark is for a line (the side of a dark object)")
+    task's only primitive (a line, an ellipse or a cylinder with init points); returns the
+    rows. ``dark``: the object is the dark side of the edge (a line: a dark square's side,
+    followed from frame to frame near where it was; a cylinder: a dark tube on a light
+    background). A cylinder's limbs are each followed as such a side (:func:`follow_limb`),
+    in the order of the init points (two per limb)."""
     prim = task.raw["scene"][0]
     kind = prim["type"]
-    if kind not in ("line", "ellipse") or not isinstance(prim.get("init"), list):
-        raise ReferenceFitError("the task's scene[0] must be a line or an ellipse with init points")
     cam = task.camera
+    if kind == "cylinder":
+        rows = _cylinder_rows(prim, frames, cam, dark)
+        _write_rows(rows, out_csv)
+        return rows
+    if dark and kind != "line":
+        raise ReferenceFitError("--dark is for a line or a cylinder (the side of a dark object)")
+    if kind not in ("line", "ellipse") or not isinstance(prim.get("init"), list):
+        raise ReferenceFitError("the task's scene[0] must be a line, an ellipse or a cylinder with init points")
     rows, previous, theta_ref, near = [], None, None, None
     if dark:
         a, b = np.asarray(prim["init"], float)
@@ -279,13 +386,7 @@ def make_reference(task, frames, out_csv, dark=False):
             rows.append({"frame": number, **dict(zip(("x", "y", "n20", "n11", "n02"), s)),
                          "u": c[0], "v": c[1], "a": ax[0], "b": ax[1], "angle_deg": ang,
                          "visible": _visible_ellipse(c, ax, ang, w, h)})
-    out_csv = Path(out_csv)
-    out_csv.parent.mkdir(parents=True, exist_ok=True)
-    with open(out_csv, "w", newline="") as fh:
-        wr = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        wr.writeheader()
-        for r in rows:
-            wr.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
+    _write_rows(rows, out_csv)
     return rows
 
 

@@ -111,3 +111,43 @@ def test_dark_line_reference_follows_a_dark_squares_side_on_a_light_box(tmp_path
         R.make_reference(tf.task_from_dict({"camera": CAM.as_dict(), "scene": [
             {"type": "ellipse", "init": [[10, 10], [20, 10], [20, 20], [10, 20], [15, 25]]}]}), frames,
             tmp_path / "e.csv", dark=True)
+
+
+def limb_points(rho, theta, vs):
+    """Two pixels on the limb (ρ, θ) at the rows vs."""
+    return init_on_line(rho, theta, vs)
+
+
+@pytest.mark.parametrize("dark", [False, True])
+def test_cylinder_reference_follows_both_limbs(tmp_path, dark):
+    """Each limb of a rendered cylinder (bright on a dark background, or dark on a light
+    one) within 0.15 px and 0.1° of the exact limbs, while the camera moves, with a second
+    object of the same grey beside it."""
+    cyl = tf._normalise_primitive({"type": "cylinder", "axis": [0.1, 1, 0], "point": [0, 0, 0], "radius": 0.04,
+                                   "length": 2.0, **({"albedo": 60} if dark else {})}, 0)
+    poses = [(0, 0, 0.8, 0, 0, 0), (0.01, 0, 0.82, 0, 0, 0.03), (0.025, 0.01, 0.85, 0, 0, 0.06)]  # θu in rad
+    bar = board([0.12, 0, 0], 0.03, grey=60 if dark else 210)
+    frames = []
+    for k, pose in enumerate(poses):
+        st = Rd.RenderSettings.from_dict({"props": [bar], "ambient": 1.0, "background": 200 if dark else 40,
+                                          "noise_sigma": 2.0, "blur_sigma": 0.7, "seed": 4})
+        frames.append((k, Rd.render([cyl], se3.pose_to_matrix(pose), CAM, st, k)))
+    exact = [S.scene_features([cyl], se3.pose_to_matrix(p)) for p in poses]
+    init = limb_points(exact[0][0], exact[0][1], (60, 200)) + limb_points(exact[0][2], exact[0][3], (60, 200))
+    task = tf.task_from_dict({"camera": CAM.as_dict(), "scene": [{"type": "cylinder", "axis": [0, 1, 0], "point": [0, 0, 0],
+                                                                   "radius": 0.04, "init": init}]})
+    rows = R.make_reference(task, frames, tmp_path / "ref.csv", dark=dark)
+    assert [r["frame"] for r in rows] == [0, 1, 2]
+    for r, s in zip(rows, exact):
+        for i in (1, 2):
+            rho, th = F.align_line(s[2 * i - 2], s[2 * i - 1], r[f"rho{i}"], r[f"theta{i}"])
+            assert abs(r[f"rho{i}"] - rho) * CAM.px < 0.15, (i, r)
+            assert abs(np.degrees(r[f"theta{i}"] - th)) < 0.1, (i, r)
+    assert (tmp_path / "ref.csv").read_text().startswith("frame,rho1,theta1,rho2,theta2,")
+
+
+def test_cylinder_reference_needs_four_init_points(tmp_path):
+    task = tf.task_from_dict({"camera": CAM.as_dict(), "scene": [{"type": "cylinder", "axis": [0, 1, 0], "point": [0, 0, 0],
+                                                                   "radius": 0.04, "init": [[10, 10], [10, 100]]}]})
+    with pytest.raises(R.ReferenceFitError, match="four init points"):
+        R.make_reference(task, [(0, np.zeros((256, 365), np.uint8))], tmp_path / "ref.csv")
