@@ -11,6 +11,7 @@
 
 #include "EdgeShapes.h"
 #include "ImageGeometry.h"
+#include "LimbPair.h"
 #include "PrimitiveKind.h"
 #include <visp3/core/vpImageConvert.h>
 
@@ -20,6 +21,8 @@ namespace {
 constexpr double kCannyLow = 40, kCannyHigh = 120;  // on the Gaussian-smoothed image, L2 gradient
 constexpr double kLimbAngle = 10.0 * M_PI / 180;    // limbs converge under perspective
 constexpr double kMinLimbGap = 4.0;                 // pixels between the two limbs
+constexpr double kMinLimbFacing = 0.5;              // of the shorter limb beside the other
+constexpr double kMinLimbContrast = 5.0;            // grey levels between a cylinder's inside and outside
 constexpr double kSeedShrink = 0.1;                 // fraction of a seed segment dropped at each end
 
 std::string format(const char *fmt, double a, double b, double c, double d) {
@@ -101,7 +104,7 @@ void ellipseMoments(const DetectedEllipse &e, double &n20, double &n11, double &
   n11 = (a2 - b2) * s * c / 4;
 }
 
-Detector::Detector(const vpImage<unsigned char> &I) : width_(I.getWidth()), height_(I.getHeight()) {
+Detector::Detector(const vpImage<unsigned char> &I) : width_(I.getWidth()), height_(I.getHeight()), image_(I) {
   cv::Mat grey, smooth, edges;
   vpImageConvert::convert(I, grey);
   cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.2);
@@ -183,7 +186,7 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
     // Each limb inside the region; the near points near one limb or the other.
     DetectionHint region_only = hint;
     region_only.near.clear();
-    std::vector<std::tuple<double, size_t, size_t>> pairs;  // score, i, j
+    std::vector<std::tuple<double, double, size_t, size_t>> pairs;  // score, gap between the limbs, i, j
     for (size_t i = 0; i < lines_.size(); ++i) {
       if (line_taken_[i] || !std::isfinite(lineCost(lines_[i], region_only, nullptr))) continue;
       for (size_t j = i + 1; j < lines_.size(); ++j) {
@@ -193,11 +196,18 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
         // Gap measured at the middle of the stronger line.
         const double um = 0.5 * (lines_[i].a.get_u() + lines_[i].b.get_u());
         const double vm = 0.5 * (lines_[i].a.get_v() + lines_[i].b.get_v());
-        if (distanceToLine(lines_[j], um, vm) < kMinLimbGap) continue;
+        const double limb_gap = distanceToLine(lines_[j], um, vm);
+        if (limb_gap < kMinLimbGap) continue;
         if (!std::isfinite(lineCost(lines_[j], region_only, nullptr))) continue;
+        // One object's two sides: they face each other, and the cylinder lies between them.
+        if (facingFraction(lines_[i], lines_[j]) < kMinLimbFacing ||
+            !sameInsideContrast(image_, lines_[i], lines_[j], kMinLimbContrast))
+          continue;
         double score = std::min(lines_[i].support, lines_[j].support);
         if (!hint.near.empty()) {
+          // A near point on either limb, or on the cylinder between them.
           const double gap = meanDistance(hint.near, [&](double u, double v) {
+            if (liesBetween(lines_[i], lines_[j], u, v)) return 0.0;
             return std::min(distanceToLine(lines_[i], u, v), distanceToLine(lines_[j], u, v));
           });
           if (gap > hint.gate_px) continue;
@@ -211,15 +221,19 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
           if (gap > hint.gate_px) continue;
           score /= 1 + gap;
         }
-        if (score > 0) pairs.push_back({score, i, j});
+        if (score > 0) pairs.push_back({score, limb_gap, i, j});
       }
     }
-    // The best pair first; one that does not look like the lost cylinder is skipped.
-    std::stable_sort(pairs.begin(), pairs.end(), [](const auto &x, const auto &y) { return std::get<0>(x) > std::get<0>(y); });
+    // The best pair first (of equal ones the narrower: two objects' facing
+    // sides enclose a cylinder's limbs); one that does not look like the lost
+    // cylinder is skipped.
+    std::stable_sort(pairs.begin(), pairs.end(), [](const auto &x, const auto &y) {
+      return std::get<0>(x) != std::get<0>(y) ? std::get<0>(x) > std::get<0>(y) : std::get<1>(x) < std::get<1>(y);
+    });
     int refused = 0;
     bool found = false;
     size_t bi = 0, bj = 0;
-    for (const auto &[score, i, j] : pairs) {
+    for (const auto &[score, limb_gap, i, j] : pairs) {
       TrackerSeed candidate;
       try {
         candidate.lines = {seedSegment(lines_[i]), seedSegment(lines_[j])};

@@ -99,6 +99,7 @@ class Detector {
   const DetectedLine &takeLine(size_t k);
 
   unsigned width_, height_;
+  vpImage<unsigned char> image_;           ///< the frame (a cylinder's inside is judged on it)
   std::vector<DetectedLine> lines_;        ///< by decreasing support
   std::vector<DetectedEllipse> ellipses_;  ///< by decreasing quality
   std::vector<std::array<vpImagePoint, 4>> quadrilaterals_;  ///< convex four-corner contours, largest first
