@@ -39,7 +39,9 @@ SPECS = Path(__file__).resolve().parent / "specs"
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
         ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
-        ("real-dot", "real_dot", "mire-2"), ("real-cube-dot", "real_cube_dot", "cube")]
+        ("real-dot", "real_dot", "mire-2"), ("real-cube-dot", "real_cube_dot", "cube"),
+        ("real-cylinder", "real_cylinder", "mbt/cube")]
+REAL_PATTERN = {"mbt/cube": "image%04d.pgm"}  # file names, when not image.%04d.pgm
 HANDHELD = ["line", "cylinder", "sphere"]
 
 
@@ -146,8 +148,10 @@ def sequences(out_dir, generate_missing=True):
                              folder / "ground_truth.csv", len(list(folder.glob("image.*.png")))))
     for name, task, sub in REAL:
         if (VISP_IMAGES / sub).is_dir():
-            seqs.append(Sequence(name, REPO / "data" / "tasks" / f"{task}.yaml", str(VISP_IMAGES / sub / "image.%04d.pgm"),
-                                 REPO / "data" / "reference" / f"{task}.csv", len(list((VISP_IMAGES / sub).glob("image.*.pgm")))))
+            pattern = REAL_PATTERN.get(sub, "image.%04d.pgm")
+            frames = len(list((VISP_IMAGES / sub).glob(pattern.replace("%04d", "[0-9]" * 4))))
+            seqs.append(Sequence(name, REPO / "data" / "tasks" / f"{task}.yaml", str(VISP_IMAGES / sub / pattern),
+                                 REPO / "data" / "reference" / f"{task}.csv", frames))
     return seqs
 
 

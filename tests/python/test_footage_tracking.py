@@ -17,13 +17,16 @@ from primservo_harness import check as C
 from primservo_harness import logs as L
 from primservo_harness import realref
 from primservo_harness import taskfile as tf
+from primservo_harness.oracle.features import align_line
 
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = {"line": ("real_line", "line", 33), "ellipse": ("real_ellipse", "ellipse-1", 50),
         "circle": ("real_circle", "mire-2", 501), "square_edge": ("real_square_edge", "mire-2", 501),
-        "dot": ("real_dot", "mire-2", 501), "cube_dot": ("real_cube_dot", "cube", 80)}
-FIRST = {"cube_dot": 0}  # the first file number (ViSP-images/cube counts from 0)
-DARK = {"square_edge"}  # its reference follows the dark side of the edge (`reference --dark`)
+        "dot": ("real_dot", "mire-2", 501), "cube_dot": ("real_cube_dot", "cube", 80),
+        "cylinder": ("real_cylinder", "mbt/cube", 218)}
+FIRST = {"cube_dot": 0, "cylinder": 0}  # the first file number (ViSP-images/cube and mbt/cube count from 0)
+PATTERN = {"cylinder": "image%04d.pgm"}  # the file names, when not image.%04d.pgm
+DARK = {"square_edge", "cylinder"}  # their reference follows the dark side of the edge (`reference --dark`)
 TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu_rel": 0.05}
 # Hand-held frames: the issue's accuracy holds on the median frame and, for the line, on
 # every frame. A line is placed where its edge's template (learnt on sharp frames) fits,
@@ -40,7 +43,13 @@ TOL = {"line_px": 0.5, "line_deg": 0.2, "sphere_px": 1.0, "ellipse_px": 1.0, "mu
 # frames show 57-66 px of it (it leaves the view): from automatic detection frame 32 is
 # 0.22° off the reference (0.11 px at the ends of what is in view), where the reference's
 # own angle jumps by 0.8° between frames 31 and 33.
-TOL_REAL_WORST = {"square_edge": {"line_px": 0.5, "line_deg": 0.3}, "line": {"line_deg": 0.25}}
+# The real cylinder (a grey tube, a calibrated camera): its limbs within 0.44-0.57 px and
+# 0.17-0.19° of the reference on every frame, within 0.12 px and 0.07° on the median frame;
+# a dark sleeve against the left limb from frame 60 made a template learnt against the light
+# table explain the change as 6 px of motion blur and put that limb 2.9 px / 0.6° off (frame
+# 106) before a match's blur was bounded by the line's motion.
+TOL_REAL_WORST = {"square_edge": {"line_px": 0.5, "line_deg": 0.3}, "line": {"line_deg": 0.25},
+                  "cylinder": {"line_px": 0.75, "line_deg": 0.25}}
 TOL_HANDHELD_WORST = {
     "line": {"line_px": 0.5, "line_deg": 0.2, "mu_rel": 0.08},
     "cylinder": {"line_px": 0.75, "line_deg": 0.3, "mu_rel": 0.08},
@@ -64,6 +73,11 @@ def assert_every_frame_tracked(results, run_dir, frames):
     assert all(r.passed for r in results), table
     log = L.read_run(run_dir)
     assert len(log) == frames and np.all(log.col("tracked") == 1), table
+
+
+def images(kind):
+    """The file pattern of a real sequence."""
+    return VISP_IMAGES / REAL[kind][1] / PATTERN.get(kind, "image.%04d.pgm")
 
 
 def need_visp_images(sub):
@@ -93,11 +107,13 @@ def assert_median_accuracy(run_dir, ground_truth):
     for i, name in enumerate(names):
         base = name.split(":")[-1]
         err = np.asarray(log.col(f"s_{i}")) - np.asarray(truth[name])[: len(log)]
-        if base.startswith("theta"):
-            err = (err + np.pi / 2) % np.pi - np.pi / 2  # a line's angle is defined modulo π
-            assert np.degrees(np.median(np.abs(err))) < 0.2, name
-        elif base.startswith("rho"):
-            assert np.median(np.abs(err)) * px < 0.5, name
+        if base.startswith("rho"):
+            # (ρ, θ) and (−ρ, θ + π) are the same line: the truth on the log's branch.
+            s_rho, s_theta = log.col(f"s_{i}"), log.col(f"s_{i + 1}")
+            t_rho, t_theta = np.asarray(truth[name])[: len(log)], np.asarray(truth[names[i + 1]])[: len(log)]
+            aligned = np.array([align_line(r, t, sr, st) for r, t, sr, st in zip(t_rho, t_theta, s_rho, s_theta)])
+            assert np.median(np.abs(s_rho - aligned[:, 0])) * px < 0.5, name
+            assert np.degrees(np.median(np.abs(s_theta - aligned[:, 1]))) < 0.2, names[i + 1]
         elif base in ("xc", "yc", "x", "y"):
             assert np.median(np.abs(err)) * px < 1.0, name
 
@@ -108,7 +124,7 @@ def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_pat
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
     task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
-    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / sub / "image.%04d.pgm",
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind),
                            REPO / "data" / "reference" / f"{task_name}.csv", tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
     assert_every_frame_tracked(res, run_dir, frames)
     assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
@@ -120,7 +136,7 @@ def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
     task = tf.load_task(REPO / "data" / "tasks" / f"{task_name}.yaml")
-    rows = realref.make_reference(task, realref.read_frames(str(VISP_IMAGES / sub / "image.%04d.pgm")), tmp_path / "r.csv",
+    rows = realref.make_reference(task, realref.read_frames(str(images(kind))), tmp_path / "r.csv",
                                   dark=kind in DARK)
     shipped = L.read_log_csv(REPO / "data" / "reference" / f"{task_name}.csv")
     first = FIRST.get(kind, 1)
@@ -140,7 +156,8 @@ def test_real_reference_sees_the_fast_motion_and_partial_views():
 
 
 # Automatic initialisation on the real sequences: nothing, or one pixel near the object.
-AUTO = {"line": None, "ellipse": None, "circle": [[160, 190]], "dot": [[93, 260]]}
+AUTO = {"line": None, "ellipse": None, "circle": [[160, 190]], "dot": [[93, 260]],
+        "cylinder": [[240, 150]]}  # a pixel on the tube (a table's two edges make a longer pair)
 
 
 @pytest.mark.issue8_tracker
@@ -154,7 +171,7 @@ def test_real_sequences_from_automatic_detection(primservo_exe, tmp_path, kind):
     raw["scene"][0]["init"] = {"auto": True, **({"near": AUTO[kind]} if AUTO[kind] else {})}
     tmp_path.mkdir(parents=True, exist_ok=True)
     task = tf.write_task(raw, tmp_path / f"{task_name}_auto.yaml")
-    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / sub / "image.%04d.pgm",
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind),
                            REPO / "data" / "reference" / f"{task_name}.csv", tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
     assert_every_frame_tracked(res, run_dir, frames)
     assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
