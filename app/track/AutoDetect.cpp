@@ -87,7 +87,7 @@ double lineCost(const DetectedLine &l, const DetectionHint &hint, const Detected
     cost += gap;
   }
   if (!hint.near.empty()) {
-    const double gap = meanDistance(hint.near, [&](double u, double v) { return distanceToLine(l, u, v); });
+    const double gap = meanDistance(hint.near, [&](double u, double v) { return distanceToSegment(l, u, v); });
     if (gap > hint.gate_px) return INFINITY;
     cost += gap;
   }
@@ -208,7 +208,7 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
           // A near point on either limb, or on the cylinder between them.
           const double gap = meanDistance(hint.near, [&](double u, double v) {
             if (liesBetween(lines_[i], lines_[j], u, v)) return 0.0;
-            return std::min(distanceToLine(lines_[i], u, v), distanceToLine(lines_[j], u, v));
+            return std::min(distanceToSegment(lines_[i], u, v), distanceToSegment(lines_[j], u, v));
           });
           if (gap > hint.gate_px) continue;
           score /= 1 + gap;

@@ -29,6 +29,12 @@ double distanceToLine(const DetectedLine &l, double u, double v) {
   return std::fabs(u * std::cos(l.theta) + v * std::sin(l.theta) - l.rho);
 }
 
+double distanceToSegment(const DetectedLine &l, double u, double v) {
+  const double du = l.b.get_u() - l.a.get_u(), dv = l.b.get_v() - l.a.get_v(), n2 = du * du + dv * dv;
+  const double t = n2 > 0 ? std::clamp(((u - l.a.get_u()) * du + (v - l.a.get_v()) * dv) / n2, 0.0, 1.0) : 0.0;
+  return std::hypot(u - (l.a.get_u() + t * du), v - (l.a.get_v() + t * dv));
+}
+
 /// Straight edges: HoughLinesP segments merged into lines, by decreasing support.
 std::vector<DetectedLine> findLines(const cv::Mat &edges, unsigned width, unsigned height) {
   std::vector<cv::Vec4i> segments;

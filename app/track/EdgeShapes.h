@@ -19,6 +19,10 @@ constexpr double kSeedMargin = 8.0;  ///< seeds keep this far from the border (m
 double angleGap(double t1, double t2, bool &wrapped);
 /// Distance of the pixel (u, v) to a detected line.
 double distanceToLine(const DetectedLine &l, double u, double v);
+/// Distance of the pixel (u, v) to a detected edge's segment a–b: what a
+/// pixel a person picks on the edge is near (the line through a short edge
+/// elsewhere may pass by it).
+double distanceToSegment(const DetectedLine &l, double u, double v);
 
 /// Straight edges, by decreasing support.
 std::vector<DetectedLine> findLines(const cv::Mat &edges, unsigned width, unsigned height);
