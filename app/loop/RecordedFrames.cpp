@@ -67,8 +67,10 @@ nlohmann::json event(long frame, int iteration) { return {{"frame", frame}, {"it
 enum class LostReference { predicted, last_seen };
 
 // The image speed a lost primitive is allowed since it was last seen (the
-// issue's hand-held camera: up to 25 px a frame).
-constexpr double kLostImageSpeedPx = 25;
+// issue's hand-held camera: up to 25 px a frame), and how fast a lost line
+// may turn in the image (an edge of a box the camera orbits turns 1-2° a
+// frame on ViSP-images/mbt/cube).
+constexpr double kLostImageSpeedPx = 25, kLostImageTurnDeg = 3;
 
 /// What points detection at the primitive: the task's near points and region
 /// at the start; after a loss the reference and the gate around it.
@@ -78,10 +80,18 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
   DetectionHint hint;
   hint.cam = task.camera.pinhole();
   if (const auto &init = initOf(task.scene[p])) {
-    for (const auto &q : init->near) hint.near.push_back(pixel(q));
+    // The near pixels point at the object in the first frame; after a loss
+    // the primitive is looked for where it was going or was last seen (the
+    // camera has moved since: those pixels may now lie on another edge).
+    if (!after_loss)
+      for (const auto &q : init->near) hint.near.push_back(pixel(q));
     hint.roi = init->roi;
   }
   if (after_loss) {
+    // A line's angle has its own gate, which does not grow with the distance
+    // gate: a line turned by more than it may have turned since the loss is
+    // another edge (on mbt/cube another side of the same box, 72° off).
+    hint.gate_deg = task.tracker.max_jump_deg + kLostImageTurnDeg * lost_frames;
     // What was tracked before the loss judges the candidates by their looks:
     // the nearest edge where a line left the view may be a bar beside it.
     hint.accept = [&session, &I, p](const TrackerSeed &candidate) {
@@ -89,7 +99,9 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       return !resembles || *resembles;
     };
     if (reference == LostReference::predicted) {
+      // No prediction yet (a loss on the frame after a re-detection): where it was last seen.
       hint.predicted = session.predicted(p);
+      if (!hint.predicted) hint.predicted = session.lastTracked(p);
       // The gate widens with the prediction's uncertainty, which grows every frame
       // without a measurement, up to twice its width.
       hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);

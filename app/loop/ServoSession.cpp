@@ -62,6 +62,11 @@ void ServoSession::initTrackers(const vpImage<unsigned char> &I, const std::vect
 void ServoSession::reinitTracker(size_t primitive, const vpImage<unsigned char> &I, const TrackerSeed &seed) {
   trackers_.at(primitive)->init(I, seed);
   if (!seed.ordered) features_.blocks.at(primitive)->matchOnNextUpdate();
+  // The motion model starts again at the re-detected measurement: the jump
+  // from where the prediction coasted to is not motion (taken as a rate, it
+  // turned a lost edge of a box 5° a frame on mbt/cube, and the next
+  // re-detection took another side of the box).
+  restart_motion_.at(primitive) = true;
   restarted();
 }
 

@@ -49,11 +49,14 @@ DetectedLine pixelLine(const vpCameraParameters &cam, const ImageLine &l) {
 }
 
 /// How far a detected edge is from a predicted line: the distance of the
-/// edge's middle to it (pixels) plus its angle (degrees, one per pixel).
-double lineGap(const DetectedLine &edge, const DetectedLine &predicted) {
+/// edge's middle to it (pixels) plus its angle (degrees, one per pixel);
+/// infinite when the angle alone is over the hint's gate_deg.
+double lineGap(const DetectedLine &edge, const DetectedLine &predicted, double gate_deg = 180) {
   const double um = 0.5 * (edge.a.get_u() + edge.b.get_u()), vm = 0.5 * (edge.a.get_v() + edge.b.get_v());
   bool wrapped;
-  return distanceToLine(predicted, um, vm) + angleGap(edge.theta, predicted.theta, wrapped) * 180 / M_PI;
+  const double degrees = angleGap(edge.theta, predicted.theta, wrapped) * 180 / M_PI;
+  if (degrees > gate_deg) return INFINITY;
+  return distanceToLine(predicted, um, vm) + degrees;
 }
 
 bool inRoi(const DetectionHint &hint, double u, double v) {
@@ -82,8 +85,8 @@ double lineCost(const DetectedLine &l, const DetectionHint &hint, const Detected
   if (!inRoi(hint, um, vm)) return INFINITY;
   double cost = 0;
   if (predicted) {
-    const double gap = lineGap(l, *predicted);
-    if (gap > hint.gate_px) return INFINITY;
+    const double gap = lineGap(l, *predicted, hint.gate_deg);
+    if (!(gap <= hint.gate_px)) return INFINITY;
     cost += gap;
   }
   if (!hint.near.empty()) {
@@ -215,10 +218,12 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
         }
         if (limb[0]) {
           // After a loss: the pair must continue the two predicted limbs, either way round.
-          const double straight = std::max(lineGap(lines_[i], *limb[0]), lineGap(lines_[j], *limb[1]));
-          const double crossed = std::max(lineGap(lines_[i], *limb[1]), lineGap(lines_[j], *limb[0]));
+          const double straight =
+              std::max(lineGap(lines_[i], *limb[0], hint.gate_deg), lineGap(lines_[j], *limb[1], hint.gate_deg));
+          const double crossed =
+              std::max(lineGap(lines_[i], *limb[1], hint.gate_deg), lineGap(lines_[j], *limb[0], hint.gate_deg));
           const double gap = std::min(straight, crossed);
-          if (gap > hint.gate_px) continue;
+          if (!(gap <= hint.gate_px)) continue;
           score /= 1 + gap;
         }
         if (score > 0) pairs.push_back({score, limb_gap, i, j});

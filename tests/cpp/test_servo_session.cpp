@@ -76,3 +76,26 @@ TEST(ServoSession, ReinitialisationIsNotAJump) {
   EXPECT_NO_THROW(session.updateFeatures());
   EXPECT_NEAR(session.s()[0], 0.02 / 0.5, 0.3 / 800);
 }
+
+TEST(ServoSession, ReDetectionStartsTheMotionAgain) {
+  // Moving 4 px a frame, lost for three frames (the prediction coasts on),
+  // then re-detected 30 px from where the prediction went: that jump is not
+  // motion. The next frame is expected where it was re-detected, not
+  // further along a rate made of the jump (on ViSP-images/mbt/cube such a
+  // rate turned a lost edge 5° a frame, and the next re-detection took
+  // another side of the box).
+  const Task task = sphereTask(3.0);
+  ServoSession session(task);
+  session.setMotionKnown(false);
+  auto at = [](double x) { return vpHomogeneousMatrix(x, 0, 0.5, 0, 0, 0); };
+  const double px_to_m = 0.5 / 800;
+  session.initTrackers(render(task, at(0)), {seedFromGeometry(task.scene[0], at(0), task.camera.cam, 640, 480)});
+  for (int k = 1; k <= 8; ++k) ASSERT_NO_THROW(session.track(render(task, at(4 * k * px_to_m)))) << "frame " << k;
+  for (int k = 0; k < 3; ++k) session.coast();  // predicted on to 32 + 12 = 44 px
+  const double found_px = 74;
+  const vpImage<unsigned char> I = render(task, at(found_px * px_to_m));
+  session.reinitTracker(0, I, seedFromGeometry(task.scene[0], at(found_px * px_to_m), task.camera.cam, 640, 480));
+  session.updateFeatures();
+  ASSERT_TRUE(session.predicted(0));
+  EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, found_px, 1.0);
+}

@@ -1,0 +1,85 @@
+// What points detection at the object (app/track/AutoDetect.cpp): a pixel a
+// person picks (`init: {auto: true, near: ...}`) is near the edge's segment,
+// not merely on the line through some other, distant edge (on
+// ViSP-images/mbt-depth/castel a pixel on the tower took a window's edge
+// 340 px away whose line passed by it); after a loss, a line turned further
+// from the predicted one than the angle gate is another edge, however wide
+// the distance gate has grown (on mbt/cube another side of the same box).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+#include "AutoDetect.h"
+#include "EdgeShapes.h"
+
+namespace primservo {
+namespace {
+
+DetectedLine segment(double u0, double v0, double u1, double v1) {
+  DetectedLine l;
+  l.a.set_uv(u0, v0);
+  l.b.set_uv(u1, v1);
+  return l;
+}
+
+TEST(DetectHints, DistanceToASegmentIsToItsNearestPoint) {
+  const DetectedLine l = segment(100, 50, 100, 150);
+  EXPECT_NEAR(distanceToSegment(l, 110, 100), 10, 1e-9);  // beside it
+  EXPECT_NEAR(distanceToSegment(l, 100, 190), 40, 1e-9);  // beyond an end, on its line
+  EXPECT_NEAR(distanceToSegment(l, 103, 46), 5, 1e-9);    // off an end
+}
+
+TEST(DetectHints, ThePickedPixelTakesTheEdgeBesideItNotOneWhoseLinePassesBy) {
+  // A dark block on the left whose right side (u = 120, rows 60-220) is 12 px
+  // from the picked pixel; far to the right, a bright band's long horizontal
+  // edge (v = 140, u 250-390) whose line runs through that pixel.
+  vpImage<unsigned char> I(300, 400, 128);
+  for (unsigned i = 60; i < 220; ++i)
+    for (unsigned j = 20; j < 120; ++j) I[i][j] = 40;
+  for (unsigned i = 140; i < 300; ++i)
+    for (unsigned j = 250; j < 390; ++j) I[i][j] = 230;
+  vpImagePoint picked;
+  picked.set_uv(132, 140);
+  DetectionHint hint;
+  hint.near = {picked};
+  Detector detector(I);
+  std::string description;
+  nlohmann::json record;
+  const TrackerSeed seed = detector.findLine(hint, description, record);
+  ASSERT_EQ(seed.lines.size(), 1u);
+  EXPECT_NEAR(seed.lines[0][0].get_u(), 120, 2) << description;
+  EXPECT_NEAR(seed.lines[0][1].get_u(), 120, 2) << description;
+}
+
+TEST(DetectHints, ALineTurnedPastTheAngleGateIsRefusedWhateverTheDistanceGate) {
+  // The predicted line: vertical through (200, 150). In the frame, only an
+  // edge through that point turned 70° (a dark band's side).
+  vpImage<unsigned char> I(300, 400, 200);
+  for (unsigned i = 0; i < 300; ++i)
+    for (unsigned j = 0; j < 400; ++j)
+      if ((j - 200.0) * std::cos(70 * M_PI / 180) - (i - 150.0) * std::sin(70 * M_PI / 180) < 0) I[i][j] = 60;
+  DetectionHint hint;
+  hint.cam = vpCameraParameters(1, 1, 0, 0);  // normalised coordinates are pixels
+  ImageMeasurement predicted;
+  predicted.lines = {ImageLine{200, 0}};  // u = 200
+  hint.predicted = predicted;
+  hint.gate_px = 80;  // a distance gate grown over lost frames: 70 (degrees as pixels) passes it
+  std::string description;
+  nlohmann::json record;
+  Detector wide(I);
+  EXPECT_NO_THROW(wide.findLine(hint, description, record)) << "the distance gate alone lets the turned edge in";
+  hint.gate_deg = 20;
+  Detector gated(I);
+  EXPECT_THROW(gated.findLine(hint, description, record), DetectionFailed);
+}
+
+}  // namespace
+}  // namespace primservo
