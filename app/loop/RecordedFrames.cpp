@@ -88,9 +88,13 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
     hint.roi = init->roi;
   }
   if (after_loss) {
-    // A line's angle has its own gate, which does not grow with the distance
-    // gate: a line turned by more than it may have turned since the loss is
-    // another edge (on mbt/cube another side of the same box, 72° off).
+    // A line's angle has its own gate, from where it was last seen, which
+    // does not grow with the distance gate nor follow the prediction's rate:
+    // a line turned by more than it may have turned since the loss is another
+    // edge (on mbt/cube another side of the same box, 72° off; on
+    // mbt-depth/castel a crenellated roof line's noisy rate turned the
+    // prediction 11° in a frame, and a box's edge 18° off was taken).
+    hint.last_seen = session.lastTracked(p);
     hint.gate_deg = task.tracker.max_jump_deg + kLostImageTurnDeg * lost_frames;
     // What was tracked before the loss judges the candidates by their looks:
     // the nearest edge where a line left the view may be a bar beside it.

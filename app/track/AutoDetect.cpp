@@ -49,14 +49,23 @@ DetectedLine pixelLine(const vpCameraParameters &cam, const ImageLine &l) {
 }
 
 /// How far a detected edge is from a predicted line: the distance of the
-/// edge's middle to it (pixels) plus its angle (degrees, one per pixel);
-/// infinite when the angle alone is over the hint's gate_deg.
-double lineGap(const DetectedLine &edge, const DetectedLine &predicted, double gate_deg = 180) {
+/// edge's middle to it (pixels) plus its angle (degrees, one per pixel).
+double lineGap(const DetectedLine &edge, const DetectedLine &predicted) {
   const double um = 0.5 * (edge.a.get_u() + edge.b.get_u()), vm = 0.5 * (edge.a.get_v() + edge.b.get_v());
   bool wrapped;
-  const double degrees = angleGap(edge.theta, predicted.theta, wrapped) * 180 / M_PI;
-  if (degrees > gate_deg) return INFINITY;
-  return distanceToLine(predicted, um, vm) + degrees;
+  return distanceToLine(predicted, um, vm) + angleGap(edge.theta, predicted.theta, wrapped) * 180 / M_PI;
+}
+
+/// Whether the edge turned more than gate_deg degrees from the line it must continue.
+bool turnedPast(const DetectedLine &edge, const std::optional<DetectedLine> &from, double gate_deg) {
+  bool wrapped;
+  return from && angleGap(edge.theta, from->theta, wrapped) * 180 / M_PI > gate_deg;
+}
+
+/// Line k of the hint's last-seen measurement in the detector's convention, if any.
+std::optional<DetectedLine> lastSeenLine(const DetectionHint &hint, size_t k, size_t lines) {
+  if (!hint.last_seen || hint.last_seen->lines.size() != lines) return std::nullopt;
+  return pixelLine(hint.cam, hint.last_seen->lines[k]);
 }
 
 bool inRoi(const DetectionHint &hint, double u, double v) {
@@ -85,8 +94,8 @@ double lineCost(const DetectedLine &l, const DetectionHint &hint, const Detected
   if (!inRoi(hint, um, vm)) return INFINITY;
   double cost = 0;
   if (predicted) {
-    const double gap = lineGap(l, *predicted, hint.gate_deg);
-    if (!(gap <= hint.gate_px)) return INFINITY;
+    const double gap = lineGap(l, *predicted);
+    if (gap > hint.gate_px || turnedPast(l, lastSeenLine(hint, 0, 1), hint.gate_deg)) return INFINITY;
     cost += gap;
   }
   if (!hint.near.empty()) {
@@ -218,10 +227,11 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
         }
         if (limb[0]) {
           // After a loss: the pair must continue the two predicted limbs, either way round.
-          const double straight =
-              std::max(lineGap(lines_[i], *limb[0], hint.gate_deg), lineGap(lines_[j], *limb[1], hint.gate_deg));
-          const double crossed =
-              std::max(lineGap(lines_[i], *limb[1], hint.gate_deg), lineGap(lines_[j], *limb[0], hint.gate_deg));
+          const auto seen0 = lastSeenLine(hint, 0, 2), seen1 = lastSeenLine(hint, 1, 2);
+          double straight = std::max(lineGap(lines_[i], *limb[0]), lineGap(lines_[j], *limb[1]));
+          double crossed = std::max(lineGap(lines_[i], *limb[1]), lineGap(lines_[j], *limb[0]));
+          if (turnedPast(lines_[i], seen0, hint.gate_deg) || turnedPast(lines_[j], seen1, hint.gate_deg)) straight = INFINITY;
+          if (turnedPast(lines_[i], seen1, hint.gate_deg) || turnedPast(lines_[j], seen0, hint.gate_deg)) crossed = INFINITY;
           const double gap = std::min(straight, crossed);
           if (!(gap <= hint.gate_px)) continue;
           score /= 1 + gap;

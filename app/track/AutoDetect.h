@@ -67,10 +67,12 @@ struct DetectionHint {
   std::optional<ImageMeasurement> predicted; ///< normalised, in the camera below
   vpCameraParameters cam;
   double gate_px = 40;  ///< farthest accepted distance to the prediction or to the near points
-  /// Largest accepted angle (degrees) between a line and its predicted line,
-  /// besides gate_px (which counts a degree as a pixel): a gate widened for
-  /// the distance a lost primitive may have moved must not let in an edge
-  /// turned 70° (another side of the same box).
+  /// After a loss: where the primitive was last tracked, and the largest
+  /// angle (degrees) a line may have turned from it since, besides gate_px
+  /// (which counts a degree as a pixel). A gate widened for the distance a
+  /// lost primitive may have moved, or a prediction turned by a noisy rate,
+  /// must not let in an edge turned 20-70° (another side of the same box).
+  std::optional<ImageMeasurement> last_seen;
   double gate_deg = 180;
   /// After a loss: whether a candidate looks like the lost primitive (its
   /// tracker's appearance); one it refuses is skipped, the next tried.

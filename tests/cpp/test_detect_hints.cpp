@@ -76,6 +76,7 @@ TEST(DetectHints, ALineTurnedPastTheAngleGateIsRefusedWhateverTheDistanceGate) {
   nlohmann::json record;
   Detector wide(I);
   EXPECT_NO_THROW(wide.findLine(hint, description, record)) << "the distance gate alone lets the turned edge in";
+  hint.last_seen = predicted;
   hint.gate_deg = 20;
   Detector gated(I);
   EXPECT_THROW(gated.findLine(hint, description, record), DetectionFailed);
