@@ -32,6 +32,9 @@ namespace {
 constexpr double kWeakSiteFraction = 0.4;  // of the median site strength: weaker sites are not this edge
 constexpr double kOutlierPx = 2.0;  // a refined site farther than this (and 3 robust sigmas) from the fit is dropped
 constexpr double kSupportPx = 1.0;  // an edge point this near a line supports it
+// A fit is kept while its angle is known within kMaxAngleSigmaDeg (one standard
+// error), its sites' scatter taken as at least kMinScatterPx.
+constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2;
 // The edge template (LineProfiles.h): a line is placed where its template fits
 // when that is within kMaxTemplateShiftPx of the sites' fit. The template is
 // learnt again on a sharp frame (the line moved less than kSharpMotionPx since
@@ -295,6 +298,29 @@ class LinesTracker : public PrimitiveTracker {
     if (residuals_[k] > settings_.max_residual_px)
       throw TrackingLost("line " + std::to_string(k) + ": the edge does not fit a line (median residual " +
                          std::to_string(residuals_[k]) + " px)");
+    // A short stretch of edge with scattered sites does not fix the line's
+    // angle: the fit's standard error σ √(12 / N) / L (N sites over L px, σ
+    // their robust scatter) must stay under kMaxAngleSigmaDeg (a cylinder's
+    // limb with only its end in view, 10 sites over 45 px beside the cap,
+    // tilted 6° off). 1.5°: over the hand-held sequences 1° left three times
+    // as many cylinder frames untracked, 2° let more tilted limbs through.
+    if (k < line_inliers_.size() && line_inliers_[k].size() >= 2) {
+      const auto &points = line_inliers_[k];
+      const ImageLine &line = measurement_.lines[k];
+      const double du = -std::sin(line.theta) / cam_.get_px(), dv = std::cos(line.theta) / cam_.get_py();
+      const double norm = std::hypot(du, dv);
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto &p : points) {
+        const double t = (p.get_u() * du + p.get_v() * dv) / norm;
+        lo = std::min(lo, t), hi = std::max(hi, t);
+      }
+      const double sigma = std::max(1.4826 * residuals_[k], kMinScatterPx);
+      const double angle_sigma = sigma * std::sqrt(12.0 / points.size()) / std::max(hi - lo, 1.0);
+      if (angle_sigma > vpMath::rad(kMaxAngleSigmaDeg))
+        throw TrackingLost("line " + std::to_string(k) + ": its " + std::to_string(points.size()) + " sites over " +
+                           std::to_string(static_cast<int>(hi - lo)) + " px do not fix its angle (±" +
+                           std::to_string(vpMath::deg(angle_sigma)) + " deg)");
+    }
   }
 
   /// ViSP's lines, then their sites refined to sub-pixel and the lines fitted again.
