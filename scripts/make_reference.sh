@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Remakes data/reference/real_*.csv: the ground truth of the six real sequences of Debian's
+# Remakes data/reference/real_*.csv: the ground truth of the seven real sequences of Debian's
 # visp-images-data, by the harness's OpenCV fit (python/primservo_harness/realref.py),
 # independent of ViSP and of primservo's trackers.
 set -euo pipefail
@@ -12,3 +12,4 @@ $H reference data/tasks/real_circle.yaml --images "$IMAGES/mire-2/image.%04d.pgm
 $H reference data/tasks/real_square_edge.yaml --images "$IMAGES/mire-2/image.%04d.pgm" --dark --out data/reference/real_square_edge.csv
 $H reference data/tasks/real_dot.yaml --images "$IMAGES/mire-2/image.%04d.pgm" --out data/reference/real_dot.csv
 $H reference data/tasks/real_cube_dot.yaml --images "$IMAGES/cube/image.%04d.pgm" --out data/reference/real_cube_dot.csv
+$H reference data/tasks/real_cylinder.yaml --images "$IMAGES/mbt/cube/image%04d.pgm" --dark --out data/reference/real_cylinder.csv

@@ -8,6 +8,7 @@ tables of what is done.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import os
@@ -57,15 +58,36 @@ class Progress:
         self.stream.flush()
 
 
-def _open_folder(spec, out):
-    """Creates or checks DIR/study.json: resuming a folder made by another spec is refused."""
+def build_of(exe):
+    """(sha256 prefix, path) of what runs the draws: the executable, or the Python
+    module's compiled core (runner: python)."""
+    if exe is None:
+        import importlib.util
+        origin = importlib.util.find_spec("primservo._core").origin
+    else:
+        origin = exe
+    return hashlib.sha256(Path(origin).read_bytes()).hexdigest()[:16], str(origin)
+
+
+def _open_folder(spec, out, build):
+    """Creates or checks DIR/study.json: resuming a folder made by another spec, or whose
+    runs another primservo build made (its figures would mix two trackers), is refused."""
     out.mkdir(parents=True, exist_ok=True)
     meta_path = out / "study.json"
-    meta = {"spec": str(spec.path), "fingerprint": spec.fingerprint(), "runner": spec.runner, "mode": spec.mode}
+    meta = {"spec": str(spec.path), "fingerprint": spec.fingerprint(), "runner": spec.runner, "mode": spec.mode,
+            "build": build[0], "build_path": build[1]}
     if meta_path.exists():
         old = json.loads(meta_path.read_text())
         if old.get("fingerprint") != meta["fingerprint"]:
             raise SpecError(f"{out}: holds a study of another spec ({old.get('spec')}); use another --out or delete it")
+        has_runs = any((out / "runs").glob("*/result.json"))
+        if has_runs and old.get("build", meta["build"]) != meta["build"]:
+            raise SpecError(f"{out}: its runs were made by another primservo build ({old.get('build')}, "
+                            f"{old.get('build_path')}); this one is {meta['build']} ({meta['build_path']}): "
+                            "use another --out, or delete it, to measure this one")
+        if has_runs and "build" not in old:
+            print(f"sweep: {out} does not say which primservo made its runs; resuming it with {meta['build']}",
+                  file=sys.stderr)
     meta_path.write_text(json.dumps(meta, indent=1))
     (out / "runs").mkdir(exist_ok=True)
 
@@ -118,8 +140,8 @@ def run_study(spec_path, out_dir=None, workers=None, scheduler=None, runs=None, 
     """Runs (or resumes) a study; returns (summary dict, interrupted flag)."""
     spec = load_spec(spec_path)
     out = Path(out_dir or spec.raw.get("out") or Path("out") / f"study-{spec.base.name}")
-    _open_folder(spec, out)
     exe, origin = _check_runner(spec, exe)
+    _open_folder(spec, out, build_of(exe))
     say_which_primservo("sweep", exe, origin)
     n = spec.total if runs is None else min(int(runs), spec.total)
     if n < 1:

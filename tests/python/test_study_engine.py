@@ -80,6 +80,24 @@ def test_a_folder_of_another_spec_is_not_resumed(tmp_path, primservo_exe):
         run_study(small_spec(tmp_path, runs=1, iterations=6), out, workers=1, exe=primservo_exe, quiet=True)
 
 
+def test_a_folder_whose_runs_another_build_made_is_not_resumed(tmp_path, primservo_exe):
+    """Its figures would mix two trackers: resuming after a rebuild is refused, naming both."""
+    out = tmp_path / "study"
+    run_study(small_spec(tmp_path, runs=1, iterations=5), out, workers=1, exe=primservo_exe, quiet=True)
+    meta = json.loads((out / "study.json").read_text())
+    assert len(meta["build"]) == 16 and Path(meta["build_path"]).is_file()  # the executable or the module's core
+    this_build = meta["build"]
+    meta["build"] = "0123456789abcdef"
+    (out / "study.json").write_text(json.dumps(meta))
+    with pytest.raises(SpecError, match="another primservo build"):
+        run_study(small_spec(tmp_path, runs=2, iterations=5), out, workers=1, exe=primservo_exe, quiet=True)
+    # The same build resumes.
+    meta["build"] = this_build
+    (out / "study.json").write_text(json.dumps(meta))
+    summary, _ = run_study(small_spec(tmp_path, runs=2, iterations=5), out, workers=1, exe=primservo_exe, quiet=True)
+    assert summary["runs"] == 2
+
+
 def _wait_for(predicate, timeout):
     end = time.time() + timeout
     while time.time() < end:
