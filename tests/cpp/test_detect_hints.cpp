@@ -18,17 +18,13 @@
 #include <visp3/core/vpImagePoint.h>
 
 #include "AutoDetect.h"
+#include "DetectedSegment.h"
 #include "EdgeShapes.h"
 
 namespace primservo {
 namespace {
 
-DetectedLine segment(double u0, double v0, double u1, double v1) {
-  DetectedLine l;
-  l.a.set_uv(u0, v0);
-  l.b.set_uv(u1, v1);
-  return l;
-}
+const auto segment = segmentBetween;
 
 TEST(DetectHints, DistanceToASegmentIsToItsNearestPoint) {
   const DetectedLine l = segment(100, 50, 100, 150);

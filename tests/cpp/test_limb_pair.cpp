@@ -14,17 +14,13 @@
 #include <visp3/core/vpImagePoint.h>
 
 #include "AutoDetect.h"
+#include "DetectedSegment.h"
 #include "LimbPair.h"
 
 namespace primservo {
 namespace {
 
-DetectedLine segment(double u0, double v0, double u1, double v1) {
-  DetectedLine l;
-  l.a.set_uv(u0, v0);
-  l.b.set_uv(u1, v1);
-  return l;
-}
+const auto segment = segmentBetween;
 
 /// Columns [from, to) of rows [top, bottom) painted `grey` (area coverage at the column ends).
 void paintColumns(vpImage<unsigned char> &I, double from, double to, unsigned top, unsigned bottom, int grey) {

@@ -26,6 +26,16 @@ vpImage<unsigned char> render(const Task &task, const vpHomogeneousMatrix &cMo) 
   return I;
 }
 
+/// The sphere's pose x_px pixels right of the optical axis (800 px focal, 0.5 m away).
+vpHomogeneousMatrix sphereAt(double x_px) { return vpHomogeneousMatrix(x_px * 0.5 / 800, 0, 0.5, 0, 0, 0); }
+
+/// Open loop: the sphere found at x = 0, then tracked moving `step_px` a frame to the right.
+void followRightwards(ServoSession &session, const Task &task, int frames, double step_px) {
+  session.setMotionKnown(false);  // open loop: predicted from the image's own motion
+  session.initTrackers(render(task, sphereAt(0)), {seedFromGeometry(task.scene[0], sphereAt(0), task.camera.cam, 640, 480)});
+  for (int k = 1; k <= frames; ++k) ASSERT_NO_THROW(session.track(render(task, sphereAt(step_px * k)))) << "frame " << k;
+}
+
 }  // namespace
 
 TEST(ServoSession, AJumpAwayFromThePredictionIsRefused) {
@@ -33,14 +43,10 @@ TEST(ServoSession, AJumpAwayFromThePredictionIsRefused) {
   // is 40 px back to the left: no motion explains that (another object).
   const Task task = sphereTask(3.0);
   ServoSession session(task);
-  session.setMotionKnown(false);  // open loop: predicted from the image's own motion
-  auto at = [](double x) { return vpHomogeneousMatrix(x, 0, 0.5, 0, 0, 0); };
-  const double px_to_m = 0.5 / 800;
-  session.initTrackers(render(task, at(0)), {seedFromGeometry(task.scene[0], at(0), task.camera.cam, 640, 480)});
-  for (int k = 1; k <= 8; ++k) ASSERT_NO_THROW(session.track(render(task, at(4 * k * px_to_m)))) << "frame " << k;
+  followRightwards(session, task, 8, 4);
   EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, 36, 1.0);  // the next frame expected 4 px further
   try {
-    session.track(render(task, at(-8 * px_to_m)));
+    session.track(render(task, sphereAt(-8)));
     FAIL() << "a 40 px jump against the predicted motion must be refused";
   } catch (const TrackingLost &lost) {
     EXPECT_NE(std::string(lost.what()).find("from its prediction"), std::string::npos) << lost.what();
@@ -86,15 +92,11 @@ TEST(ServoSession, ReDetectionStartsTheMotionAgain) {
   // another side of the box).
   const Task task = sphereTask(3.0);
   ServoSession session(task);
-  session.setMotionKnown(false);
-  auto at = [](double x) { return vpHomogeneousMatrix(x, 0, 0.5, 0, 0, 0); };
-  const double px_to_m = 0.5 / 800;
-  session.initTrackers(render(task, at(0)), {seedFromGeometry(task.scene[0], at(0), task.camera.cam, 640, 480)});
-  for (int k = 1; k <= 8; ++k) ASSERT_NO_THROW(session.track(render(task, at(4 * k * px_to_m)))) << "frame " << k;
+  followRightwards(session, task, 8, 4);
   for (int k = 0; k < 3; ++k) session.coast();  // predicted on to 32 + 12 = 44 px
   const double found_px = 74;
-  const vpImage<unsigned char> I = render(task, at(found_px * px_to_m));
-  session.reinitTracker(0, I, seedFromGeometry(task.scene[0], at(found_px * px_to_m), task.camera.cam, 640, 480));
+  const vpImage<unsigned char> I = render(task, sphereAt(found_px));
+  session.reinitTracker(0, I, seedFromGeometry(task.scene[0], sphereAt(found_px), task.camera.cam, 640, 480));
   session.updateFeatures();
   ASSERT_TRUE(session.predicted(0));
   EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, found_px, 1.0);
