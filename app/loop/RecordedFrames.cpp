@@ -114,6 +114,14 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       // edge 40-80 px away is another object, not the one that left the view).
       hint.predicted = session.lastTracked(p);
       hint.gate_px = task.tracker.max_jump_px;
+      if (!session.knowsAppearance(p) && hint.predicted->ellipse) {
+        // An ellipse has no learnt look, but its size: the gate grows as
+        // below, further (a hand-held sphere lost as the camera turned was
+        // 40-75 px from where it was last seen 1-3 frames later), and only
+        // one ellipse alike inside it is taken.
+        hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 4 * task.tracker.redetect_gate_px);
+        hint.unique = true;
+      }
       if (session.knowsAppearance(p)) {
         // A tracker that knows the primitive's look judges every candidate, and
         // the primitive may have moved on since it was lost (the camera turned

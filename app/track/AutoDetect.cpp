@@ -338,6 +338,16 @@ TrackerSeed Detector::findEllipse(const DetectionHint &hint, std::string &descri
       order.push_back({cost, k});
     }
     std::stable_sort(order.begin(), order.end(), [](const auto &x, const auto &y) { return x.first < y.first; });
+    if (hint.unique && !order.empty()) {
+      // Contours of one object (a blurred edge's two sides) have centres
+      // closer than its semi-minor axis; farther apart, they are two objects.
+      const DetectedEllipse &first = ellipses_[order.front().second];
+      for (const auto &candidate : order) {
+        const DetectedEllipse &e = ellipses_[candidate.second];
+        if (std::hypot(e.u - first.u, e.v - first.v) > std::min(first.b, e.b))
+          throw DetectionFailed("more than one ellipse alike where it was last seen (which is it?)");
+      }
+    }
     for (const auto &candidate : order) {
       const size_t k = candidate.second;
       ellipse_taken_[k] = true;

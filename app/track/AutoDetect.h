@@ -74,6 +74,10 @@ struct DetectionHint {
   /// must not let in an edge turned 20-70° (another side of the same box).
   std::optional<ImageMeasurement> last_seen;
   double gate_deg = 180;
+  /// Refuse when more than one distinct candidate passes: a gate grown
+  /// around where an object with no learnt look was last seen cannot tell
+  /// which of several alike it is (mire-2's dots), but one alone is it.
+  bool unique = false;
   /// After a loss: whether a candidate looks like the lost primitive (its
   /// tracker's appearance); one it refuses is skipped, the next tried.
   std::function<bool(const TrackerSeed &)> accept;

@@ -9,8 +9,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <visp3/core/vpCameraParameters.h>
@@ -76,6 +78,44 @@ TEST(DetectHints, ALineTurnedPastTheAngleGateIsRefusedWhateverTheDistanceGate) {
   hint.gate_deg = 20;
   Detector gated(I);
   EXPECT_THROW(gated.findLine(hint, description, record), DetectionFailed);
+}
+
+/// White discs of radius r at the centres, on a dark background (4 × 4 samples a pixel).
+vpImage<unsigned char> discs(const std::vector<std::array<double, 2>> &centres, double r) {
+  vpImage<unsigned char> I(240, 320, 40);
+  for (unsigned i = 0; i < I.getHeight(); ++i)
+    for (unsigned j = 0; j < I.getWidth(); ++j) {
+      int inside = 0;
+      for (int s = 0; s < 4; ++s)
+        for (int t = 0; t < 4; ++t)
+          for (const auto &c : centres)
+            inside += std::hypot(j + (t + 0.5) / 4 - 0.5 - c[0], i + (s + 0.5) / 4 - 0.5 - c[1]) <= r;
+      I[i][j] = static_cast<unsigned char>(40 + (220 - 40) * std::min(inside, 16) / 16);
+    }
+  return I;
+}
+
+TEST(DetectHints, AWideGateAroundAnEllipseTakesItOnlyWhenItIsAlone) {
+  // Last seen at (100, 120), 15 px across; the gate grown to 100 px. One disc
+  // 60 px away is the one lost (a hand-held sphere the camera turned from);
+  // two alike there (mire-2's dots) cannot be told apart: refused.
+  DetectionHint hint;
+  hint.cam = vpCameraParameters(1, 1, 0, 0);
+  ImageMeasurement last;
+  last.ellipse = ImageEllipse{100, 120, 15.0 * 15 / 4, 0, 15.0 * 15 / 4};  // xc, yc, n20, n11, n02 (pixels²)
+  hint.predicted = last;
+  hint.gate_px = 100;
+  hint.unique = true;
+  std::string description;
+  nlohmann::json record;
+  Detector alone(discs({{{160, 120}}}, 15));
+  const TrackerSeed seed = alone.findEllipse(hint, description, record);
+  EXPECT_NEAR(seed.ellipse_center.get_u(), 160, 1) << description;
+  Detector pair(discs({{{160, 120}}, {{100, 180}}}, 15));
+  EXPECT_THROW(pair.findEllipse(hint, description, record), DetectionFailed);
+  hint.unique = false;  // the nearest of them, as after a loss within the usual gate
+  Detector nearest(discs({{{160, 120}}, {{100, 180}}}, 15));
+  EXPECT_NO_THROW(nearest.findEllipse(hint, description, record));
 }
 
 }  // namespace
