@@ -125,9 +125,12 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       if (session.knowsAppearance(p)) {
         // A tracker that knows the primitive's look judges every candidate, and
         // the primitive may have moved on since it was lost (the camera turned
-        // back): the gate grows kLostImageSpeedPx a lost frame, up to twice the
-        // re-detection gate, and a candidate it cannot judge is refused.
-        hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 2 * task.tracker.redetect_gate_px);
+        // back, or went on while the prediction ran the other way): the gate
+        // grows kLostImageSpeedPx a lost frame, up to four times the
+        // re-detection gate (a hand-held cylinder was 60-100 px from where it
+        // was last seen 3-5 frames later), and a candidate it cannot judge is
+        // refused.
+        hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 4 * task.tracker.redetect_gate_px);
         hint.accept = [&session, &I, p](const TrackerSeed &candidate) {
           const auto resembles = session.resembles(p, I, candidate);
           return resembles && *resembles;

@@ -263,6 +263,9 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
       bi = i, bj = j, found = true;
       break;
     }
+    if (!found && hint.accept && limb[0]) {
+      if (auto one = oneLimbAndTheOther(hint, limb, record, description)) return *one;
+    }
     if (!found && refused)
       throw DetectionFailed("no pair of near-parallel edges that looks like the cylinder (" + std::to_string(refused) +
                             " refused by their appearance)");
@@ -278,6 +281,48 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
                   " and " + format("(%.1f, %.1f)-(%.1f, %.1f)", l2.a.get_u(), l2.a.get_v(), l2.b.get_u(), l2.b.get_v());
     return seed;
   }
+}
+
+std::optional<TrackerSeed> Detector::oneLimbAndTheOther(const DetectionHint &hint,
+                                                        const std::optional<DetectedLine> (&limb)[2],
+                                                        nlohmann::json &record, std::string &description) {
+  // A motion-blurred limb's gradient may lie under Canny's threshold while the
+  // other limb's is found: the other is put where the lost cylinder's width
+  // puts it (the feet of the detected segment's ends on the two expected
+  // limbs), the tracker's first search finds it, and the lost cylinder's look
+  // judges both (hint.accept, strict here).
+  for (size_t i = 0; i < lines_.size(); ++i) {
+    if (line_taken_[i]) continue;
+    for (int k = 0; k < 2; ++k) {
+      const DetectedLine &found = lines_[i], &mine = *limb[k], &other = *limb[1 - k];
+      if (lineGap(found, mine) > hint.gate_px || turnedPast(found, lastSeenLine(hint, k, 2), hint.gate_deg)) continue;
+      auto foot = [](const DetectedLine &l, const vpImagePoint &p) {
+        const double c = std::cos(l.theta), s = std::sin(l.theta), d = p.get_u() * c + p.get_v() * s - l.rho;
+        vpImagePoint f;
+        f.set_uv(p.get_u() - d * c, p.get_v() - d * s);
+        return f;
+      };
+      DetectedLine across = found;
+      for (vpImagePoint *end : {&across.a, &across.b}) {
+        const vpImagePoint from = foot(mine, *end), to = foot(other, *end);
+        end->set_uv(end->get_u() + to.get_u() - from.get_u(), end->get_v() + to.get_v() - from.get_v());
+      }
+      TrackerSeed candidate;
+      try {
+        candidate.lines = {seedSegment(k == 0 ? found : across), seedSegment(k == 0 ? across : found)};
+      } catch (const DetectionFailed &) {
+        continue;
+      }
+      if (!hint.accept(candidate)) continue;
+      takeLine(i);
+      record["lines"] = {lineRecord(found)};
+      record["other_limb"] = "where the lost cylinder's width puts it";
+      description = "limb " + format("(%.1f, %.1f)-(%.1f, %.1f)", found.a.get_u(), found.a.get_v(), found.b.get_u(),
+                                     found.b.get_v()) + " and the other where the cylinder's width puts it";
+      return candidate;
+    }
+  }
+  return std::nullopt;
 }
 
 TrackerSeed Detector::findQuadrilateral(const DetectionHint &hint, std::string &description, nlohmann::json &record) {

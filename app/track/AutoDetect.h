@@ -107,6 +107,11 @@ class Detector {
 
  private:
   std::array<vpImagePoint, 2> seedSegment(const DetectedLine &line) const;
+  /// After a loss, a cylinder seen by one limb only: that limb and the other
+  /// where the expected limbs' width puts it, if the lost cylinder's look
+  /// accepts both.
+  std::optional<TrackerSeed> oneLimbAndTheOther(const DetectionHint &hint, const std::optional<DetectedLine> (&limb)[2],
+                                                nlohmann::json &record, std::string &description);
   const DetectedLine &takeLine(size_t k);
 
   unsigned width_, height_;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
 
@@ -89,6 +90,38 @@ TEST(LimbPair, TheDetectorTakesTheTubeNotALongerStaircase) {
   Detector again(I);
   const TrackerSeed pointed = again.findLimbs(hint, description, record);
   EXPECT_NEAR(0.5 * (pointed.lines[0][0].get_u() + pointed.lines[1][0].get_u()), 80, 3) << description;
+}
+
+TEST(LimbPair, ACylinderSeenByOneLimbIsReDetectedWithTheOtherWhereItsWidthPutsIt) {
+  // A bright tube (cols 100-140) whose right limb is too faint for Canny (a
+  // 3-grey step: motion blur spreads it); after a loss the expected limbs are
+  // u = 100 and u = 140 (pixels: normalised coordinates are pixels here).
+  vpImage<unsigned char> I(240, 320, 60);
+  paintColumns(I, 100, 140, 20, 220, 200);
+  paintColumns(I, 140, 320, 20, 220, 197);  // beyond the right limb, nearly the tube's grey
+  DetectionHint hint;
+  hint.cam = vpCameraParameters(1, 1, 0, 0);
+  ImageMeasurement expected;
+  expected.lines = {ImageLine{102, 0}, ImageLine{141, 0}};  // u = 102 and u = 141: a little off
+  hint.predicted = expected;
+  hint.last_seen = expected;
+  std::string description;
+  nlohmann::json record;
+  Detector without(I);
+  EXPECT_THROW(without.findLimbs(hint, description, record), DetectionFailed);  // no pair, and no look to judge
+  int asked = 0;
+  hint.accept = [&](const TrackerSeed &) { return ++asked, true; };
+  Detector detector(I);
+  const TrackerSeed seed = detector.findLimbs(hint, description, record);
+  ASSERT_EQ(seed.lines.size(), 2u);
+  EXPECT_EQ(asked, 1);
+  EXPECT_NEAR(seed.lines[0][0].get_u(), 100, 1.5) << description;  // the limb found
+  EXPECT_NEAR(seed.lines[1][0].get_u(), 139, 1.5) << description;  // the other: 39 px further, as expected
+  EXPECT_EQ(record["other_limb"], "where the lost cylinder's width puts it");
+  // The look refuses it: nothing.
+  hint.accept = [](const TrackerSeed &) { return false; };
+  Detector refused(I);
+  EXPECT_THROW(refused.findLimbs(hint, description, record), DetectionFailed);
 }
 
 }  // namespace
