@@ -45,7 +45,9 @@ def _compare(a):
     from .compare import compare, format_markdown
     if a.variants < 0:
         raise SystemExit("compare-trackers: --variants must be 0 or more")
-    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants))
+    if a.variants_from < 1:
+        raise SystemExit("compare-trackers: --variants-from must be 1 or more")
+    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from))
     Path(a.out).mkdir(parents=True, exist_ok=True)
     (Path(a.out) / "compare.md").write_text(table + "\n")
     print(table)
@@ -146,6 +148,8 @@ def build_parser():
     m.add_argument("--variants", type=int, default=0,
                    help="also N variants of each hand-held spec (legs shuffled and turned, other seeds), one row each "
                         "per primitive over all of them (default 0)")
+    m.add_argument("--variants-from", type=int, default=1,
+                   help="the first variant's number (default 1): judge a change on variants it was not tuned on")
     m.set_defaults(func=_compare)
 
     p = sub.add_parser("plot", help="the paper's panels from a run folder, or several runs overlaid")

@@ -118,12 +118,13 @@ def _generated(folder, spec_path, generate_missing):
     return folder
 
 
-def variant_sequences(out_dir, count):
-    """{primitive: [Sequence, …]}: `count` variants of each hand-held spec, under out_dir/variants."""
+def variant_sequences(out_dir, count, first=1):
+    """{primitive: [Sequence, …]}: `count` variants of each hand-held spec, numbers `first` …
+    `first` + count − 1, under out_dir/variants."""
     import yaml
     found = {}
     for n in HANDHELD:
-        for i in range(1, count + 1):
+        for i in range(first, first + count):
             base = Path(out_dir) / "variants" / f"{n}_{i}"
             base.mkdir(parents=True, exist_ok=True)
             spec_path = base / "spec.yaml"
@@ -276,16 +277,17 @@ def _padded(errors, frames):
                   *(np.concatenate([getattr(errors, f), np.full(pad, np.nan)]) for f in ("rho_px", "theta_deg", "centre_px")))
 
 
-def compare(out_dir, primservo=None, bare=None, variants=0):
+def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1):
     """Rows of the comparison on every available sequence, then (variants > 0) one row per
-    primitive and tracker over its hand-held variants."""
+    primitive and tracker over its hand-held variants (numbers first_variant … on: others
+    than those a change was tuned on)."""
     exe, bare = find_primservo(primservo), find_bare(bare)
     rows = []
     for seq in sequences(out_dir):
         rows.append(primservo_row(seq, exe, Path(out_dir) / "runs" / seq.name))
         rows.append(bare_row(seq, bare))
     if variants > 0:
-        for name, seqs in variant_sequences(out_dir, variants).items():
+        for name, seqs in variant_sequences(out_dir, variants, first_variant).items():
             frames = sum(s.frames for s in seqs)
             label = Sequence(f"handheld-{name} ({len(seqs)} variants, {sum(_in_view(s) for s in seqs)} frames half in view)",
                              seqs[0].task, "", seqs[0].ground_truth, frames)

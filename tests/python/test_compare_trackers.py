@@ -112,6 +112,9 @@ def test_variant_rows_count_every_frame_of_runs_that_stopped_early(tmp_path, mon
     monkeypatch.setattr(M, "HANDHELD", ("line",))
     found = M.variant_sequences(tmp_path / "out", 2)
     assert [s.name for s in found["line"]] == ["line-variant-1", "line-variant-2"]
+    later = M.variant_sequences(tmp_path / "out", 1, first=9)  # variants a change was not tuned on
+    assert [s.name for s in later["line"]] == ["line-variant-9"]
+    assert yaml.safe_load((tmp_path / "out" / "variants" / "line_9" / "spec.yaml").read_text())["render"]["seed"] == 5009
     assert all(s.frames == 9 and s.ground_truth.exists() for s in found["line"])
     short = M.Errors(np.array([True, True]), np.array([0.1, 0.2]), np.zeros(2), np.full(2, np.nan))
     padded = M._padded(short, 5)
