@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include <visp3/core/vpMath.h>
 
@@ -53,7 +54,12 @@ TEST(RendererFastPath, OcclusionFallsBackToSupersampling) {
   SpherePrimitive sphere;  // in front of the cylinder, overlapping its limb
   sphere.center = {0.04, 0.0, -0.3};
   sphere.radius = 0.03;
-  Renderer renderer({shippedCylinder(), sphere}, testCamera(), kWidth, kHeight, {});
+  // The scene built element by element: GCC 12 warns (-Wmaybe-uninitialized,
+  // a false positive) on a braced list of these variants.
+  std::vector<Primitive> scene;
+  scene.emplace_back(shippedCylinder());
+  scene.emplace_back(sphere);
+  Renderer renderer(scene, testCamera(), kWidth, kHeight, {});
   vpImage<unsigned char> I;
   renderer.render(pose(0, 0, 1, 0, 0, 0), I);
   // The sphere's contour over the cylinder (two surfaces, not one against the
