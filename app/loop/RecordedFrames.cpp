@@ -252,6 +252,13 @@ bool RecordedFrames::retry(const TrackingLost &lost, const LogRow &row, RunOutco
   const int k = row.iteration;
   ++lost_frames_;
   if (!initialised_) messages_.note(frameAt(frame_, k) + lost.what() + "; detecting again in the next frame");
+  if (!first_loss_ && initialised_) {
+    // Why each re-detection failed, for the person who must tune the task.
+    nlohmann::json attempt = event(frame_, k);
+    attempt["reason"] = lost.what();
+    losses_.back()["redetection_failures"].push_back(attempt);
+    messages_.note(frameAt(frame_, k) + lost.what());
+  }
   if (lost_frames_ > task_.tracker.redetect_frames) {  // the first initialisation too has this budget
     outcome.lost(k, losses_.back().value("reason", std::string()) + " (not re-detected within " +
                         std::to_string(task_.tracker.redetect_frames) + " frames)");

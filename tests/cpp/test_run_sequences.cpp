@@ -396,6 +396,14 @@ TEST(RunLosses, ReDetectionStopsAfterItsBudget) {
   EXPECT_EQ(summary["lost_at"], 8);
   EXPECT_NE(summary["reason"].get<std::string>().find("not re-detected within 2 frames"), std::string::npos)
       << summary["reason"];
+  // Each failed attempt says why, under the loss it follows.
+  const auto &failures = summary["losses"].at(0)["redetection_failures"];
+  ASSERT_EQ(failures.size(), 2u) << summary["losses"];
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(failures[k]["frame"], 7 + k);
+    EXPECT_EQ(failures[k]["iteration"], 7 + k);
+    EXPECT_NE(failures[k]["reason"].get<std::string>().find("re-detection failed"), std::string::npos) << failures[k];
+  }
 }
 
 TEST(RunLosses, NothingToDetectInTheFirstFramesExits3) {
