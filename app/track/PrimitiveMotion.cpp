@@ -21,6 +21,13 @@ constexpr double kInitialRateDeg[2] = {3.0, 0.5};
 constexpr double kInitialRateMoment[2] = {0.05, 0.01};
 constexpr double kRangeSigmas = 2.5;   // the search covers this many standard deviations of the prediction
 constexpr double kMomentGateFloor = 0.5;  // a moment may halve or double (relative to the larger of the two)
+// An ellipse's centre may move up to its smaller semi-axis from the prediction
+// whatever the filter's uncertainty: another ellipse alike, beside it, has its
+// centre two semi-axes away at least (ViSP-images/ellipse-1 at `--step 3`: a
+// 90 x 195 px ellipse 43 px from a prediction whose gate was 38 px was
+// refused, though it was the ellipse, 0.8 px from the reference; half the
+// semi-axis, 42 px, still refused it).
+constexpr double kCentreGateSemiAxes = 1.0;
 
 }  // namespace
 
@@ -119,6 +126,12 @@ double momentFloor(const std::vector<double> &reference, const std::vector<doubl
                                     : std::max(std::fabs(reference[i]), std::fabs(z[i])));
 }
 
+/// The smaller semi-axis of an ellipse (normalised units): 2 √λ_min of its moments' matrix.
+double minorSemiAxis(const ImageEllipse &e) {
+  const double mean = (e.n20 + e.n02) / 2, gap = std::hypot((e.n20 - e.n02) / 2, e.n11);
+  return 2 * std::sqrt(std::max(0.0, mean - gap));
+}
+
 }  // namespace
 
 void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) const {
@@ -129,11 +142,17 @@ void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) c
   if (z.size() != p.size()) return;
   static const char *names[] = {"rho", "theta", "xc", "yc", "n20", "n11", "n02"};
   const auto last = flattenMeasurement(shape_);  // the last accepted measurement
+  const auto expected = predicted();
+  const double centre_floor = m.ellipse && expected->ellipse
+                                  ? kCentreGateSemiAxes * std::min(minorSemiAxis(*m.ellipse), minorSemiAxis(*expected->ellipse))
+                                  : 0;
   for (size_t i = 0; i < z.size(); ++i) {
     double floor = 0, shown_scale = 1;
     const char *unit = "";
     switch (k[i]) {
-      case Kind::Position: floor = settings_.max_jump_px / cam_.get_px(), shown_scale = cam_.get_px(), unit = " px"; break;
+      case Kind::Position:
+        floor = std::max(settings_.max_jump_px / cam_.get_px(), centre_floor), shown_scale = cam_.get_px(), unit = " px";
+        break;
       case Kind::Angle: floor = vpMath::rad(settings_.max_jump_deg), shown_scale = 180 / M_PI, unit = " deg"; break;
       case Kind::Moment:
         // A size may halve or double (a shape change the filter carried on,

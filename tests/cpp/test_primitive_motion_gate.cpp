@@ -2,7 +2,8 @@
 // moments: a size may halve or double from one frame to the next (after one
 // blurred frame the filter carries its shape change on, and the true shape
 // of the next frame must not be refused); beyond that, or with the centre
-// far off, the measurement is another object.
+// far off, the measurement is another object. A centre may move up to the
+// ellipse's smaller semi-axis whatever the filter's uncertainty.
 
 #include <gtest/gtest.h>
 
@@ -74,6 +75,33 @@ TEST(PrimitiveMotionGate, ASizeNearTheLastFramesPassesWhenTheFilterLearnedARate)
   ASSERT_LT(predicted, 12.4 / 2) << "the premise: the filter predicts the fall going on";
   EXPECT_NO_THROW(motion.gate(dot(12.4), "tracker"));
   EXPECT_THROW(motion.gate(dot(40), "tracker"), TrackingLost);  // far from both
+}
+
+/// An ellipse of semi-axes a (along u) and b (along v) pixels centred at (xc, yc).
+ImageMeasurement ellipse(double xc, double yc, double a_px, double b_px) {
+  const double px2 = kCamera.get_px() * kCamera.get_px();
+  return {{}, ImageEllipse{xc, yc, a_px * a_px / 4 / px2, 0, b_px * b_px / 4 / px2}, {}};
+}
+
+TEST(PrimitiveMotionGate, ALargeEllipsesCentreMayMoveUpToItsSmallerSemiAxis) {
+  // ViSP-images/ellipse-1 at --step 3: a 90 x 195 px ellipse 43 px from its
+  // prediction, whose uncertainty allowed 38 px, was the ellipse.
+  PrimitiveMotion motion(TrackerSpec{}, kCamera, 0.04, false);
+  motion.restart(ellipse(0.1, 0, 90, 195));
+  for (int k = 0; k < 4; ++k) motion.update(ellipse(0.1, 0, 90, 195));
+  const double sigma_gate_px = TrackerSpec{}.gate_sigma * motion.positionSigmaPx();
+  ASSERT_LT(sigma_gate_px, 43) << "the premise: the filter's gate alone refuses 43 px";
+  EXPECT_NO_THROW(motion.gate(ellipse(0.1 + 43 / kCamera.get_px(), 0, 90, 195), "tracker"));
+  EXPECT_NO_THROW(motion.gate(ellipse(0.1, 85 / kCamera.get_px(), 90, 195), "tracker"));
+  // Beyond its smaller semi-axis (90 px) and the filter's gate: refused, in any direction.
+  EXPECT_THROW(motion.gate(ellipse(0.1 + 100 / kCamera.get_px(), 0, 90, 195), "tracker"), TrackingLost);
+  EXPECT_THROW(motion.gate(ellipse(0.1, 100 / kCamera.get_px(), 90, 195), "tracker"), TrackingLost);
+}
+
+TEST(PrimitiveMotionGate, ASmallEllipseKeepsTheFiltersCentreGate) {
+  const PrimitiveMotion motion = stillCircle();  // radius 24 px, the same filter as above
+  ASSERT_LT(TrackerSpec{}.gate_sigma * motion.positionSigmaPx(), 43);
+  EXPECT_THROW(motion.gate(scaled(1, 1, 43), "tracker"), TrackingLost);
 }
 
 }  // namespace

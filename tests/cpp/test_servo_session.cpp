@@ -39,15 +39,17 @@ void followRightwards(ServoSession &session, const Task &task, int frames, doubl
 }  // namespace
 
 TEST(ServoSession, AJumpAwayFromThePredictionIsRefused) {
-  // The sphere moves 4 px a frame to the right; the filter learns it. Then it
-  // is 40 px back to the left: no motion explains that (another object).
+  // The sphere (48 px in radius) moves 4 px a frame to the right; the filter
+  // learns it. Then it is 56 px back to the left, more than its radius: no
+  // motion explains that (another object). Within its radius an ellipse's
+  // centre passes (test_primitive_motion_gate.cpp).
   const Task task = sphereTask(3.0);
   ServoSession session(task);
   followRightwards(session, task, 8, 4);
   EXPECT_NEAR(session.predicted(0)->ellipse->xc * 800, 36, 1.0);  // the next frame expected 4 px further
   try {
-    session.track(render(task, sphereAt(-8)));
-    FAIL() << "a 40 px jump against the predicted motion must be refused";
+    session.track(render(task, sphereAt(-20)));
+    FAIL() << "a 56 px jump against the predicted motion must be refused";
   } catch (const TrackingLost &lost) {
     EXPECT_NE(std::string(lost.what()).find("from its prediction"), std::string::npos) << lost.what();
   }

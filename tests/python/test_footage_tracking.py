@@ -99,18 +99,21 @@ def test_handheld_sequences_are_tracked_with_default_settings(primservo_exe, han
 
 
 def assert_median_accuracy(run_dir, ground_truth):
-    """The issue's accuracy (lines 0.5 px and 0.2°, centres 1 px) on the median frame."""
+    """The issue's accuracy (lines 0.5 px and 0.2°, centres 1 px) on the median frame; the
+    ground truth's rows are those of the log's frames (``--first``, ``--step``)."""
     log = L.read_run(run_dir)
     truth = L.read_log_csv(ground_truth)
+    row_of = {int(f): j for j, f in enumerate(truth["frame"])}
+    rows = np.array([row_of[int(f)] for f in C.frame_numbers(log)])
     px = tf.load_task(Path(run_dir) / "task.yaml").camera.px
     names = log.feature_names()
     for i, name in enumerate(names):
         base = name.split(":")[-1]
-        err = np.asarray(log.col(f"s_{i}")) - np.asarray(truth[name])[: len(log)]
+        err = np.asarray(log.col(f"s_{i}")) - np.asarray(truth[name])[rows]
         if base.startswith("rho"):
             # (ρ, θ) and (−ρ, θ + π) are the same line: the truth on the log's branch.
             s_rho, s_theta = log.col(f"s_{i}"), log.col(f"s_{i + 1}")
-            t_rho, t_theta = np.asarray(truth[name])[: len(log)], np.asarray(truth[names[i + 1]])[: len(log)]
+            t_rho, t_theta = np.asarray(truth[name])[rows], np.asarray(truth[names[i + 1]])[rows]
             aligned = np.array([align_line(r, t, sr, st) for r, t, sr, st in zip(t_rho, t_theta, s_rho, s_theta)])
             assert np.median(np.abs(s_rho - aligned[:, 0])) * px < 0.5, name
             assert np.degrees(np.median(np.abs(s_theta - aligned[:, 1]))) < 0.2, names[i + 1]
@@ -128,6 +131,28 @@ def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_pat
                            REPO / "data" / "reference" / f"{task_name}.csv", tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
     assert_every_frame_tracked(res, run_dir, frames)
     assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
+
+
+# Every third frame: three times the image motion of the recording (read from the references:
+# ellipse-1's centre up to 48 px a frame, the line's ρ 45 px, mire-2's circle 21 px). The mire-2 dot is not here: its
+# first frames are motion-blurred, and three frames on, with no rate learnt yet, its small
+# contour's search takes in edges on both sides of the moved dot (a fit 7 times its size,
+# refused by the gate; re-detected on the next frame).
+EVERY_THIRD = ("line", "ellipse", "circle", "square_edge", "cube_dot", "cylinder")
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("kind", EVERY_THIRD)
+def test_real_sequences_every_third_frame(primservo_exe, tmp_path, kind):
+    """`--step 3` on the real sequences, with the default settings: every frame tracked."""
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
+    reference = REPO / "data" / "reference" / f"{task_name}.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind), reference,
+                           tol={**TOL, **TOL_REAL_WORST.get(kind, {})}, extra=["--step", "3"])
+    assert_every_frame_tracked(res, run_dir, len(range(0, frames, 3)))
+    assert_median_accuracy(run_dir, reference)
 
 
 @pytest.mark.parametrize("kind", sorted(REAL))
