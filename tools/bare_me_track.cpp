@@ -6,8 +6,8 @@
 // It is the baseline `primservo-harness compare-trackers` sets primservo against; it is
 // not part of primservo.
 //
-//   bare_me_track line    --images 'dir/image.%04d.pgm' --init u1,v1,u2,v2 [--first N] [--last N]
-//   bare_me_track ellipse --images 'dir/image.%04d.pgm' --init u1,v1,...,u5,v5 [--first N]
+//   bare_me_track line    --images 'dir/image.%04d.pgm' --init u1,v1,u2,v2 [--first N] [--last N] [--step N]
+//   bare_me_track ellipse --images 'dir/image.%04d.pgm' --init u1,v1,...,u5,v5 [--first N] [--step N]
 //
 // Prints CSV on stdout, one row per frame read: line `frame,tracked,u1,v1,u2,v2` (two
 // points of the tracked line, pixels), ellipse `frame,tracked,u,v,n20,n11,n02` (centre
@@ -54,7 +54,7 @@ int main(int argc, char **argv) {
   CLI::App app{"Track one line or ellipse with bare ViSP moving edges (the tutorials' settings)"};
   std::string kind, pattern;
   std::vector<double> init;
-  int first = -1, last = -1, range = 25;
+  int first = -1, last = -1, step = 1, range = 25;
   double threshold = 15000, sample_step = 10;
   app.add_option("kind", kind, "line or ellipse")->required()->check(CLI::IsMember({"line", "ellipse"}));
   app.add_option("--images", pattern, "numbered image pattern, e.g. dir/image.%04d.pgm")->required();
@@ -62,11 +62,13 @@ int main(int argc, char **argv) {
       ->required()->delimiter(',');
   app.add_option("--first", first, "first file number (default: the first that exists from 0)");
   app.add_option("--last", last, "last file number (default: up to the first missing file)");
+  app.add_option("--step", step, "read every Nth file (default 1)");
   app.add_option("--range", range, "vpMe range (tutorial: 25)");
   app.add_option("--threshold", threshold, "vpMe threshold (tutorial: 15000)");
   app.add_option("--sample-step", sample_step, "vpMe sample step (tutorial: 10)");
   CLI11_PARSE(app, argc, argv);
 
+  if (step < 1) return fail("--step: must be 1 or more, got " + std::to_string(step));
   if (init.size() % 2 != 0) return fail("--init: expected u,v pairs, got an odd count");
   std::vector<vpImagePoint> points;
   for (size_t i = 0; i < init.size(); i += 2) points.emplace_back(init[i + 1], init[i]);  // (i, j) = (v, u)
@@ -89,7 +91,7 @@ int main(int argc, char **argv) {
   std::cout << (kind == "line" ? "frame,tracked,u1,v1,u2,v2" : "frame,tracked,u,v,n20,n11,n02") << "\n";
   bool tracking = true, started = false;
   vpImage<unsigned char> I;
-  for (; (last < 0 || k <= last) && std::filesystem::exists(frameName(pattern, k)); ++k) {
+  for (; (last < 0 || k <= last) && std::filesystem::exists(frameName(pattern, k)); k += step) {
     try {
       vpImageIo::read(I, frameName(pattern, k));
     } catch (const vpException &e) {

@@ -47,9 +47,11 @@ def _compare(a):
         raise SystemExit("compare-trackers: --variants must be 0 or more")
     if a.variants_from < 1:
         raise SystemExit("compare-trackers: --variants-from must be 1 or more")
-    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from))
+    if a.step < 1:
+        raise SystemExit("compare-trackers: --step must be 1 or more")
+    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from, a.step))
     Path(a.out).mkdir(parents=True, exist_ok=True)
-    (Path(a.out) / "compare.md").write_text(table + "\n")
+    (Path(a.out) / ("compare.md" if a.step == 1 else f"compare_step{a.step}.md")).write_text(table + "\n")
     print(table)
     print("errors: median / max over the tracked frames")
     return 0
@@ -150,6 +152,9 @@ def build_parser():
                         "per primitive over all of them (default 0)")
     m.add_argument("--variants-from", type=int, default=1,
                    help="the first variant's number (default 1): judge a change on variants it was not tuned on")
+    m.add_argument("--step", type=int, default=1,
+                   help="both trackers read every Nth frame: N times the recordings' image motion (default 1; "
+                        "compare.md then goes to OUT/compare_stepN.md)")
     m.set_defaults(func=_compare)
 
     p = sub.add_parser("plot", help="the paper's panels from a run folder, or several runs overlaid")

@@ -7,7 +7,8 @@ Debian's visp-images-data (when installed), against their ground truth.
 With ``variants`` N > 0 it also makes N variants of each hand-held spec (its legs shuffled,
 each leg's direction turned by a multiple of 45°, another noise and texture seed: paths the
 trackers were not tuned on; ``variant_spec``) and adds one row per primitive and tracker over
-all of them.
+all of them. With ``step`` N > 1 both trackers read every Nth frame (N times the image motion
+of the recordings).
 
 Per sequence and tracker: frames tracked (of the frames in the sequence), line error
 (|Δρ| in px, |Δθ| in degrees; the worst line of a cylinder) and ellipse centre error (px),
@@ -52,6 +53,7 @@ class Sequence:
     images: str
     ground_truth: Path
     frames: int
+    step: int = 1  # every step-th file is read; frames counts those read
 
 
 @dataclass
@@ -137,6 +139,18 @@ def variant_sequences(out_dir, count, first=1):
     return found
 
 
+def _every_nth(step):
+    return {2: "every 2nd frame", 3: "every 3rd frame"}.get(step, f"every {step}th frame")
+
+
+def every(seqs, step):
+    """The sequences read every step-th frame (their frame counts those read)."""
+    if step == 1:
+        return list(seqs)
+    return [Sequence(f"{s.name} ({_every_nth(step)})", s.task, s.images, s.ground_truth, len(range(0, s.frames, step)), step)
+            for s in seqs]
+
+
 def sequences(out_dir, generate_missing=True):
     """The hand-held sequences (generated into out_dir/seq, again when their spec or the
     harness changed) and the real ones present."""
@@ -191,7 +205,7 @@ def _row(seq, tracker, errors, frames=None):
 def primservo_errors(seq, exe, run_dir):
     """Run `primservo run` with the task's (default) tracker settings and measure it."""
     task = tf.load_task(seq.task)
-    run_primservo(exe, "run", seq.task, run_dir, seq.images, extra=["-q"])
+    run_primservo(exe, "run", seq.task, run_dir, seq.images, extra=["-q", *(["--step", str(seq.step)] if seq.step > 1 else [])])
     try:
         log = L.read_run(run_dir)
     except L.LogError:
@@ -208,9 +222,10 @@ def primservo_row(seq, exe, run_dir):
     return _row(seq, "primservo (defaults)", primservo_errors(seq, exe, run_dir))
 
 
-def _bare_run(bare, kind, images, points):
+def _bare_run(bare, kind, images, points, step=1):
     init = ",".join(f"{c:.3f}" for p in points for c in p)
-    res = subprocess.run([str(bare), kind, "--images", images, "--init", init], capture_output=True, text=True)
+    res = subprocess.run([str(bare), kind, "--images", images, "--init", init, "--step", str(step)],
+                         capture_output=True, text=True)
     if res.returncode != 0:
         raise HarnessError(f"bare_me_track exited {res.returncode}: {res.stderr.strip()[-200:]}")
     lines = res.stdout.strip().splitlines()
@@ -235,7 +250,7 @@ def bare_errors(seq, bare):
         limbs = [("rho", "theta", init[:2])] if kind == "line" else [("rho1", "theta1", init[:2]), ("rho2", "theta2", init[2:4])]
         tracked, drho, dth = None, None, None
         for rk, tk, pts in limbs:
-            out = _bare_run(bare, "line", seq.images, pts)
+            out = _bare_run(bare, "line", seq.images, pts, seq.step)
             j = np.array([gframe.get(int(f), -1) for f in out["frame"]])
             er, et = np.full(len(j), np.nan), np.full(len(j), np.nan)
             for i, jj in enumerate(j):
@@ -249,7 +264,7 @@ def bare_errors(seq, bare):
             drho = er if drho is None else np.fmax(drho, er)
             dth = et if dth is None else np.fmax(dth, et)
         return Errors(np.asarray(tracked, bool), drho, dth, np.full(len(drho), np.nan))
-    out = _bare_run(bare, "ellipse", seq.images, init)
+    out = _bare_run(bare, "ellipse", seq.images, init, seq.step)
     xk, yk = ("xc", "yc") if "xc" in gt else ("x", "y")
     dc = np.full(len(out["frame"]), np.nan)
     for i, f in enumerate(out["frame"]):
@@ -262,9 +277,9 @@ def bare_errors(seq, bare):
 
 
 def _in_view(seq):
-    """Frames of a generated sequence with at least half of the primitive's contour in the image."""
+    """Frames read of a generated sequence with at least half of the primitive's contour in the image."""
     gt = L.read_log_csv(seq.ground_truth)
-    return int(np.sum(np.asarray(gt["visible"]) >= 0.5)) if "visible" in gt else seq.frames
+    return int(np.sum(np.asarray(gt["visible"])[::seq.step] >= 0.5)) if "visible" in gt else seq.frames
 
 
 def _padded(errors, frames):
@@ -277,21 +292,24 @@ def _padded(errors, frames):
                   *(np.concatenate([getattr(errors, f), np.full(pad, np.nan)]) for f in ("rho_px", "theta_deg", "centre_px")))
 
 
-def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1):
+def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, step=1):
     """Rows of the comparison on every available sequence, then (variants > 0) one row per
     primitive and tracker over its hand-held variants (numbers first_variant … on: others
-    than those a change was tuned on)."""
+    than those a change was tuned on); every step-th frame read."""
     exe, bare = find_primservo(primservo), find_bare(bare)
     rows = []
-    for seq in sequences(out_dir):
-        rows.append(primservo_row(seq, exe, Path(out_dir) / "runs" / seq.name))
+    runs = Path(out_dir) / ("runs" if step == 1 else f"runs_step{step}")
+    for seq in every(sequences(out_dir), step):
+        rows.append(primservo_row(seq, exe, runs / seq.name))
         rows.append(bare_row(seq, bare))
     if variants > 0:
         for name, seqs in variant_sequences(out_dir, variants, first_variant).items():
+            seqs = every(seqs, step)
             frames = sum(s.frames for s in seqs)
-            label = Sequence(f"handheld-{name} ({len(seqs)} variants, {sum(_in_view(s) for s in seqs)} frames half in view)",
+            label = Sequence(f"handheld-{name} ({len(seqs)} variants, {sum(_in_view(s) for s in seqs)} frames half in view"
+                             f"{'' if step == 1 else ', ' + _every_nth(step)})",
                              seqs[0].task, "", seqs[0].ground_truth, frames)
-            ours = [_padded(primservo_errors(s, exe, Path(out_dir) / "runs" / "variants" / s.name), s.frames) for s in seqs]
+            ours = [_padded(primservo_errors(s, exe, runs / "variants" / s.name), s.frames) for s in seqs]
             theirs = [_padded(bare_errors(s, bare), s.frames) for s in seqs]
             rows.append(_row(label, "primservo (defaults)", Errors.concatenate(ours)))
             rows.append(_row(label, "bare ViSP (tutorial)", Errors.concatenate(theirs)))

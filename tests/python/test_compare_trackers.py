@@ -46,7 +46,8 @@ def test_bare_tool_tracks_a_slow_line_to_its_ground_truth(bare_exe, slow_line):
 def test_bare_tool_rejects_bad_input(bare_exe, slow_line):
     for args in (["line", "--images", slow_line.images, "--init", "1,2,3"],
                  ["ellipse", "--images", slow_line.images, "--init", "1,2,3,4"],
-                 ["line", "--images", "/nonexistent/image.%04d.png", "--init", "1,2,3,4"]):
+                 ["line", "--images", "/nonexistent/image.%04d.png", "--init", "1,2,3,4"],
+                 ["line", "--images", slow_line.images, "--init", "1,2,3,4", "--step", "0"]):
         res = subprocess.run([str(bare_exe), *args], capture_output=True, text=True)
         assert res.returncode == 2 and res.stderr.startswith("bare_me_track: error: --")
         assert len(res.stderr.strip().splitlines()) == 1
@@ -55,6 +56,19 @@ def test_bare_tool_rejects_bad_input(bare_exe, slow_line):
 def test_primservo_row_on_the_same_sequence(primservo_exe, slow_line, tmp_path):
     row = M.primservo_row(slow_line, primservo_exe, tmp_path / "run")
     assert row.tracked == 9 and row.line_px[1] < 0.5 and row.line_deg[1] < 0.2
+
+
+def test_every_third_frame_both_trackers_read_frames_0_3_6(primservo_exe, bare_exe, slow_line, tmp_path):
+    """--step: both trackers read the same frames, measured against those frames' truth."""
+    (seq,) = M.every([slow_line], 3)
+    assert (seq.frames, seq.step, seq.name) == (3, 3, "slow-line (every 3rd frame)")
+    init = yaml.safe_load(seq.task.read_text())["scene"][0]["init"]
+    assert list(M._bare_run(bare_exe, "line", seq.images, init, 3)["frame"]) == [0, 3, 6]
+    ours, theirs = M.primservo_row(seq, primservo_exe, tmp_path / "run"), M.bare_row(seq, bare_exe)
+    assert (ours.tracked, ours.frames, theirs.frames) == (3, 3, 3)
+    assert ours.line_px[1] < 0.5 and theirs.line_px[1] < 1.0  # each row against its own frame's truth
+    import json
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["frames"]["step"] == 3
 
 
 def test_rows_count_tracked_frames_and_frames_on_another_object():
