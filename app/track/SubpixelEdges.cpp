@@ -78,6 +78,10 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
 
 std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
                                  const ImageLine &reference) {
+  // An end site judged against the others' fit is dropped only farther than this (and 3 robust sigmas).
+  constexpr double kLeaveOneOutFloorPx = 1.0;
+  // ... and only on a line of this many kept sites (on fewer, the others do not fix a line to judge it by).
+  constexpr size_t kLeaveOneOutSites = 10;
   std::vector<std::array<double, 2>> xy;
   xy.reserve(points.size());
   for (const auto &p : points) {
@@ -87,42 +91,76 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
   }
   std::vector<bool> keep(xy.size(), true);
   ImageLine line = reference;
-  // Fit, drop what lies far off the fit, fit again: until the kept set stays
-  // (a few passes: sites on texture beyond the end of an edge tilt the first fit).
-  for (int pass = 0; pass < 5; ++pass) {
+  const double floor = 0.5 / cam.get_px();  // no site within half a pixel of the fit is dropped
+  // Total least squares on the kept points; false with fewer than 3.
+  auto fit = [&](const std::vector<bool> &use, ImageLine &out) {
     double mx = 0, my = 0, count = 0;
     for (size_t k = 0; k < xy.size(); ++k)
-      if (keep[k]) mx += xy[k][0], my += xy[k][1], ++count;
-    if (count < 3) return std::nullopt;
+      if (use[k]) mx += xy[k][0], my += xy[k][1], ++count;
+    if (count < 3) return false;
     mx /= count;
     my /= count;
     double sxx = 0, sxy = 0, syy = 0;
     for (size_t k = 0; k < xy.size(); ++k) {
-      if (!keep[k]) continue;
+      if (!use[k]) continue;
       const double dx = xy[k][0] - mx, dy = xy[k][1] - my;
       sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
     }
     // The normal is the eigenvector of the scatter matrix with the smaller eigenvalue.
     const double direction = 0.5 * std::atan2(2 * sxy, sxx - syy);  // of the line
-    line.theta = direction + M_PI / 2;
-    line.rho = mx * std::cos(line.theta) + my * std::sin(line.theta);
-    std::vector<double> residuals, kept;
-    residuals.reserve(xy.size());
-    kept.reserve(xy.size());
-    const double cos_theta = std::cos(line.theta), sin_theta = std::sin(line.theta);
-    for (size_t k = 0; k < xy.size(); ++k) {
-      residuals.push_back(std::fabs(xy[k][0] * cos_theta + xy[k][1] * sin_theta - line.rho));
-      if (keep[k]) kept.push_back(residuals.back());
-    }
-    // Drop sites more than 3 robust sigmas (and at least 0.5 px) off the line.
-    const double limit = std::max(3 * 1.4826 * median(kept), 0.5 / cam.get_px());
+    out.theta = direction + M_PI / 2;
+    out.rho = mx * std::cos(out.theta) + my * std::sin(out.theta);
+    return true;
+  };
+  auto residual = [&](const ImageLine &l, size_t k) {
+    return std::fabs(xy[k][0] * std::cos(l.theta) + xy[k][1] * std::sin(l.theta) - l.rho);
+  };
+  // 3 robust sigmas of the kept points' residuals, at least `least`.
+  auto limitOf = [&](const ImageLine &l, const std::vector<bool> &use, double least) {
+    std::vector<double> kept;
+    for (size_t k = 0; k < xy.size(); ++k)
+      if (use[k]) kept.push_back(residual(l, k));
+    return std::max(3 * 1.4826 * median(kept), least);
+  };
+  // Fit, drop what lies far off the fit, fit again: until the kept set stays
+  // (a few passes: sites on texture beyond the end of an edge tilt the first fit).
+  for (int pass = 0; pass < 5; ++pass) {
+    if (!fit(keep, line)) return std::nullopt;
+    const double limit = limitOf(line, keep, floor);
     bool changed = false;
     for (size_t k = 0; k < xy.size(); ++k) {
-      const bool k_keep = residuals[k] <= limit;
+      const bool k_keep = residual(line, k) <= limit;
       changed = changed || k_keep != keep[k];
       keep[k] = k_keep;
     }
     if (!changed) break;
+  }
+  if (!fit(keep, line)) return std::nullopt;
+  // An end site on something else (a corner, texture beyond the edge's end)
+  // tilts the fit towards itself and hides in the scatter it makes: one edge
+  // point 3 px off at an end of 14 on a square's side turned the fit 1°, the
+  // others' residuals grew, and 3 robust sigmas kept it. The end site farther
+  // off the fit is judged against the fit of the others, again while one is
+  // dropped, at most a quarter of them.
+  const size_t kept_count = static_cast<size_t>(std::count(keep.begin(), keep.end(), true));
+  for (size_t dropped = 0; 4 * (dropped + 1) <= kept_count && kept_count >= kLeaveOneOutSites; ++dropped) {
+    // The kept sites first and last along the line.
+    const double along_u = -std::sin(line.theta), along_v = std::cos(line.theta);
+    size_t first = xy.size(), last = xy.size();
+    for (size_t k = 0; k < xy.size(); ++k) {
+      if (!keep[k]) continue;
+      const double t = xy[k][0] * along_u + xy[k][1] * along_v;
+      if (first == xy.size() || t < xy[first][0] * along_u + xy[first][1] * along_v) first = k;
+      if (last == xy.size() || t > xy[last][0] * along_u + xy[last][1] * along_v) last = k;
+    }
+    const size_t worst = residual(line, first) >= residual(line, last) ? first : last;
+    std::vector<bool> others = keep;
+    others[worst] = false;
+    ImageLine without;
+    if (!fit(others, without) || residual(without, worst) <= limitOf(without, others, kLeaveOneOutFloorPx / cam.get_px()))
+      break;
+    keep = std::move(others);
+    line = without;
   }
   alignLineToReference(line.rho, line.theta, reference.rho, reference.theta);
   return line;

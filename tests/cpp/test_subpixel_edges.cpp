@@ -14,6 +14,7 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpMath.h>
 
 #include "SubpixelEdges.h"
 
@@ -187,6 +188,58 @@ TEST(SubpixelEdges, EdgePointIsTheSameAlongAnyNormalDirectionInside) {
   const auto p = refineEdgePoint(I, vpImagePoint(24, 30), nu, nv);
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->get_u(), 30.25, 0.1);
+}
+
+/// The angle (degrees) of a line's normal, on the branch near 0.
+double normalDeg(const ImageLine &l) { return vpMath::deg(std::remainder(l.theta, M_PI)); }
+
+TEST(SubpixelEdges, LineFitDropsAnEndSiteOnSomethingElseThatItsScatterHid) {
+  // mire-2, frame 470, the square's left side tracked from a detection at frame
+  // 400: 14 refined sites, the last (85.2, 136.1) 3 px off, on the corner. With
+  // it the fit's normal is at -5.84°, 1° from the reference's -6.85°. Without
+  // it, the top end (80.0, 64.1), where the side bends into the other corner,
+  // is 1.09 px off the others' fit: both ends go, and the fit is at -7.00°.
+  std::vector<vpImagePoint> sites;
+  for (auto [u, v] : std::vector<std::pair<double, double>>{
+           {85.5, 118.8}, {85.1, 113.8}, {84.5, 108.8}, {84.0, 103.9}, {83.3, 98.9}, {82.8, 94.1}, {82.1, 89.0},
+           {81.2, 84.2}, {80.6, 79.1}, {80.0, 74.1}, {80.0, 64.1}, {85.9, 123.2}, {87.2, 131.9}, {85.2, 136.1}}) {
+    vpImagePoint p;
+    p.set_uv(u, v);
+    sites.push_back(p);
+  }
+  const auto line = fitLine(sites, kPixels, ImageLine{72, vpMath::rad(-6)});
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(normalDeg(*line), -7.00, 0.01);
+  EXPECT_NEAR(normalDeg(*line), -6.85, 0.2);
+}
+
+TEST(SubpixelEdges, LineFitKeepsTheEndsOfAnEdgeThatLieOnIt) {
+  // 20 sites on a line with 0.2 px of noise, its ends included: none is dropped,
+  // the fit is the total least squares of all of them.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.2);
+  std::vector<vpImagePoint> sites;
+  for (int k = 0; k < 20; ++k) {
+    vpImagePoint p;
+    p.set_uv(100 + 0.1 * 5 * k + noise(rng), 20 + 5 * k);
+    sites.push_back(p);
+  }
+  double mu = 0, mv = 0;
+  for (const auto &p : sites) mu += p.get_u() / 20, mv += p.get_v() / 20;
+  double suu = 0, suv = 0, svv = 0;
+  for (const auto &p : sites) {
+    const double du = p.get_u() - mu, dv = p.get_v() - mv;
+    suu += du * du, suv += du * dv, svv += dv * dv;
+  }
+  const double all = std::remainder(0.5 * std::atan2(2 * suv, suu - svv) + M_PI / 2, M_PI);  // every site's normal
+  const auto line = fitLine(sites, kPixels, ImageLine{90, 0});
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(std::remainder(line->theta, M_PI), all, 1e-9);
+  // A site 0.8 px off at an end (under the 1 px floor) is kept too.
+  sites.back().set_u(sites.back().get_u() + 0.8);
+  const auto with_end = fitLine(sites, kPixels, ImageLine{90, 0});
+  ASSERT_TRUE(with_end.has_value());
+  EXPECT_GT(std::fabs(std::remainder(with_end->theta, M_PI) - all), 1e-4);  // it moved the fit: it was kept
 }
 
 }  // namespace

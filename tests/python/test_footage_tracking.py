@@ -155,6 +155,31 @@ def test_real_sequences_every_third_frame(primservo_exe, tmp_path, kind):
     assert_median_accuracy(run_dir, reference)
 
 
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("first", [150, 400])
+def test_real_square_edge_from_a_detection_later_in_the_sequence(primservo_exe, tmp_path, first):
+    """mire-2's square side detected at a later frame (`--first`, `init: {auto, near}` on the
+    side): every frame to the end within the bounds. From 400 a corner site 3 px off turned
+    the line 1° at frame 470 (the line fit's outlier pass kept it), from 150 0.33°."""
+    task_name, sub, frames = REAL["square_edge"]
+    need_visp_images(sub)
+    reference = REPO / "data" / "reference" / f"{task_name}.csv"
+    ref = L.read_log_csv(reference)
+    j = list(ref["frame"].astype(int)).index(first)
+    task0 = tf.load_task(REPO / "data" / "tasks" / f"{task_name}.yaml")
+    cam = task0.camera
+    # the foot of the side's line from the image centre: a pixel on it
+    near = [cam.u0 + cam.px * ref["rho"][j] * np.cos(ref["theta"][j]), cam.v0 + cam.py * ref["rho"][j] * np.sin(ref["theta"][j])]
+    raw = yaml.safe_load((REPO / "data" / "tasks" / f"{task_name}.yaml").read_text())
+    raw["scene"][0]["init"] = {"auto": True, "near": [near]}
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    task = tf.write_task(raw, tmp_path / f"{task_name}_from_{first}.yaml")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images("square_edge"), reference,
+                           tol={**TOL, **TOL_REAL_WORST["square_edge"]}, extra=["--first", str(first)])
+    assert_every_frame_tracked(res, run_dir, frames + 1 - first)
+    assert_median_accuracy(run_dir, reference)
+
+
 @pytest.mark.parametrize("kind", sorted(REAL))
 def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
     """data/reference/*.csv are reproducible from the images by `primservo-harness reference`."""
