@@ -52,8 +52,11 @@ std::optional<vpImagePoint> refineEdgePoint(const vpImage<unsigned char> &I, con
                                             BlurredLevels levels = BlurredLevels::beyond_half_ramp);
 
 /// Line x cos θ + y sin θ = ρ (normalised) through edge points given in
-/// pixels, by total least squares with one pass of outlier rejection. The
-/// representation closest to `reference` is returned. Nothing with < 3 points.
+/// pixels, by total least squares: points beyond 3 robust sigmas dropped
+/// until the kept set stays, then an end point judged against the others'
+/// fit (an end on a corner or on texture, which tilts the fit towards itself
+/// and so hides in the scatter it makes). The representation closest to
+/// `reference` is returned. Nothing with < 3 points.
 std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const vpCameraParameters &cam,
                                  const ImageLine &reference);
 
