@@ -16,6 +16,7 @@ namespace primservo {
 namespace {
 
 const char *const kKey = "--images";
+const long kUnboundedLast = 1000000000L;  // no --last: up to where the decoder stops
 
 }  // namespace
 
@@ -61,16 +62,20 @@ void ImageSource::openVideo() {
     const std::string printed = capture.restore();
     throw ConfigError(options_.images, kKey, withDetail("cannot read the video", printed));
   }
+  // The container's frame count is a hint, not the end: an MPEG-1 stream
+  // without an index announces 1 (ViSP-images/video/cube.mpeg, 79 frames).
+  // Frames are read until the decoder stops; one that fails before the
+  // announced count is a truncated or corrupt video.
   const double count = video_->capture->frameCount();
   video_->announced = count >= 1 && count < 1e9 ? static_cast<long>(count) : -1;
   first_ = options_.first >= 0 ? options_.first : 0;
-  last_ = options_.last >= 0 ? options_.last : (video_->announced > 0 ? video_->announced - 1 : 1000000000L);
-  if (video_->announced > 0 && first_ >= video_->announced)
+  last_ = options_.last >= 0 ? options_.last : kUnboundedLast;
+  const bool ok = video_->read(first_, video_->first_frame);
+  const std::string printed = capture.restore();
+  if (!ok && video_->announced > 0 && first_ >= video_->announced)
     throw ConfigError(options_.images, "--first",
                       "the video has " + std::to_string(video_->announced) + " frames (0.." +
                           std::to_string(video_->announced - 1) + ")");
-  const bool ok = video_->read(first_, video_->first_frame);
-  const std::string printed = capture.restore();
   if (!ok)
     throw ConfigError(options_.images, kKey,
                       withDetail("frame " + std::to_string(first_) + " cannot be decoded (no frame of the video can be read there)",
@@ -95,8 +100,12 @@ bool ImageSource::nextVideoFrame(vpImage<unsigned char> &I) {
       next_ += step_;
       return true;
     }
-    // Past the announced end (or no count announced): the video simply ended.
-    if (video_->announced < 0 || next_ >= video_->announced) return false;
+    // Past the announced end (or no count announced): the video simply ended,
+    // and the range ends at the last frame read.
+    if (video_->announced < 0 || next_ >= video_->announced) {
+      if (options_.last < 0) last_ = index_;
+      return false;
+    }
     const std::string what = "frame " + std::to_string(next_) + " of " + std::to_string(video_->announced) +
                              " cannot be decoded (truncated or corrupt video)";
     if (!options_.skip_missing)

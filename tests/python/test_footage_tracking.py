@@ -180,6 +180,21 @@ def test_real_square_edge_from_a_detection_later_in_the_sequence(primservo_exe, 
     assert_median_accuracy(run_dir, reference)
 
 
+def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
+    """ViSP-images/video/cube.mpeg holds frames 0-78 of ViSP-images/cube as an MPEG-1 stream whose
+    container announces one frame: `run --images cube.mpeg` read that one and stopped (exit 0,
+    one row). Every frame is read now, and the dot is tracked on the compressed frames within
+    1 px of the reference made on the image files."""
+    need_visp_images("video")
+    video = VISP_IMAGES / "video" / "cube.mpeg"
+    reference = REPO / "data" / "reference" / "real_cube_dot.csv"
+    res, run_dir = C.check(REPO / "data" / "tasks" / "real_cube_dot.yaml", None, tmp_path / "run", primservo_exe, "run",
+                           video, reference, tol=TOL)
+    assert_every_frame_tracked(res, run_dir, 79)
+    frames = L.read_run(run_dir).summary["frames"]
+    assert (frames["first"], frames["last"], frames["read"]) == (0, 78, 79)
+
+
 @pytest.mark.parametrize("kind", sorted(REAL))
 def test_shipped_reference_is_what_the_maker_makes(tmp_path, kind):
     """data/reference/*.csv are reproducible from the images by `primservo-harness reference`."""
