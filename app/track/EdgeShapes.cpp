@@ -15,7 +15,7 @@ constexpr double kMergeDistance = 3.0;            // pixels
 constexpr double kBorder = 3.0;                   // contour points this close to the border are the border's
 constexpr double kMaxEllipseResidual = 1.5;       // pixels, RMS
 constexpr size_t kMinContourPoints = 16;          // an ellipse candidate has this many edge points (a dot 10 px wide)
-constexpr double kMinSemiAxisPx = 3;              // and a semi-axis this long at least
+constexpr double kMinSemiAxisPx = 2.5;            // and a semi-axis this long at least
 
 }  // namespace
 

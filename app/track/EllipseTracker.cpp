@@ -143,6 +143,7 @@ class EllipseTracker : public PrimitiveTracker {
 
   void init(const vpImage<unsigned char> &I, const TrackerSeed &seed) override {
     ellipse_ = newEllipse();
+    std::optional<ImageEllipse> by_sites;  // a small detected dot started site by site
     try {
       if (seed.ellipse_points.size() >= 5) {
         ellipse_->initTracking(I, seed.ellipse_points);
@@ -150,16 +151,38 @@ class EllipseTracker : public PrimitiveTracker {
         PixelEllipse e;
         e.u = seed.ellipse_center.get_u(), e.v = seed.ellipse_center.get_v();
         e.n20 = seed.n20, e.n11 = seed.n11, e.n02 = seed.n02;
-        startAt(I, fromPixels(e), "initialisation failed", seed.exact ? 1 : me_.getRange());
+        // A small dot is tracked site by site (trackShortArc), and so it
+        // starts: vpMeEllipse (3.5.0) refused the handful of sites of dots of
+        // ViSP-images/cube that detection found ("The points do not belong
+        // to an ellipse!"), and its 10 px initial search from a 3.4 px dot
+        // took the edges of the dots above and below it.
+        if (minorSemiAxisPx(fromPixels(e)) < kSmallEllipsePx && !seed.exact)
+          by_sites = fromPixels(e);
+        else
+          startAt(I, fromPixels(e), "initialisation failed", seed.exact ? 1 : me_.getRange());
       } else {
         throw TrackingLost("an ellipse needs five contour points or its moments to start");
       }
     } catch (const vpException &e) {
       throw TrackingLost("ellipse: initialisation failed (" + what(e) + ")");
     }
-    whole_ = true;
-    measure(I);
-    if (minorSemiAxisPx(*measurement_.ellipse) < kSmallEllipsePx) settleSmall(I);
+    if (by_sites) {
+      measurement_ = {{}, *by_sites, {}};
+      arc_ = visibleArc(toPixels(cam_, *by_sites), I.getWidth(), I.getHeight());
+      polarity_ = contourPolarity(I, contourSamples(toPixels(cam_, *by_sites), 72));
+      // The detection placed the contour within a pixel or two: searched no
+      // farther than the dot's own radius (its neighbours on a target lie a
+      // few radii away).
+      TrackGuide still;
+      still.predicted = measurement_;
+      still.range = still.retry_range = static_cast<unsigned>(
+          std::clamp(std::round(minorSemiAxisPx(*by_sites)), 2.0, static_cast<double>(me_.getRange())));
+      trackShortArc(I, *by_sites, still);
+    } else {
+      whole_ = true;
+      measure(I);
+    }
+    if (!by_sites && minorSemiAxisPx(*measurement_.ellipse) < kSmallEllipsePx) settleSmall(I);
     arc_ = visibleArc(toPixels(cam_, *measurement_.ellipse), I.getWidth(), I.getHeight());
     polarity_ = contourPolarity(I, contourSamples(toPixels(cam_, *measurement_.ellipse), 72));
     if (seed.has_ellipse && seed.ellipse_points.size() < 5) {

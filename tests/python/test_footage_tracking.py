@@ -180,6 +180,40 @@ def test_real_square_edge_from_a_detection_later_in_the_sequence(primservo_exe, 
     assert_median_accuracy(run_dir, reference)
 
 
+# The 12 white dots on the cube's face in frame 0 of ViSP-images/cube (Otsu blobs, rounded).
+CUBE_DOTS = [(240, 83), (209, 86), (224, 84), (193, 87), (241, 98), (194, 102), (242, 114), (195, 117),
+             (228, 130), (243, 128), (196, 132), (212, 131)]
+
+
+@pytest.mark.issue8_tracker
+def test_every_dot_of_the_real_cube_from_automatic_detection(primservo_exe, tmp_path):
+    """Each of the 12 dots (3-4 px in radius, 15 px apart) detected near its pixel in frame 0
+    and tracked on all 80 frames, each on its own dot: the cube is rigid, so a dot's offset
+    from the reference's dot changes by well under a pixel a frame (a jump to a neighbour
+    is 15 px), and no two tracks meet. Before, 8 of them lost frames or were never tracked:
+    vpMeEllipse refused to start on a few sites, or its 10 px search took the neighbours."""
+    need_visp_images("cube")
+    reference = L.read_log_csv(REPO / "data" / "reference" / "real_cube_dot.csv")
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_cube_dot.yaml").read_text())
+    px = tf.load_task(REPO / "data" / "tasks" / "real_cube_dot.yaml").camera
+    tracks = []
+    for i, (u, v) in enumerate(CUBE_DOTS):
+        raw["scene"][0]["init"] = {"auto": True, "near": [[u, v]]}
+        task = tf.write_task(raw, tmp_path / f"dot_{i}.yaml")
+        res, run_dir = C.check(task, None, tmp_path / f"run_{i}", primservo_exe, "run", images("cube_dot"), None,
+                               extra=["--first", "0"])
+        assert_every_frame_tracked(res, run_dir, 80)
+        log = L.read_run(run_dir)
+        uv = np.column_stack([px.u0 + px.px * log.col("s_0"), px.v0 + px.py * log.col("s_1")])
+        assert np.hypot(*(uv[0] - (u, v))) < 2, (i, uv[0])
+        offset = uv - np.column_stack([reference["u"], reference["v"]])
+        assert np.abs(np.diff(offset, axis=0)).max() < 1.5, i
+        tracks.append(uv)
+    tracks = np.array(tracks)  # dot, frame, (u, v)
+    gaps = np.linalg.norm(tracks[:, None] - tracks[None, :], axis=-1) + 1e9 * np.eye(len(CUBE_DOTS))[:, :, None]
+    assert gaps.min() > 8
+
+
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
     """ViSP-images/video/cube.mpeg holds frames 0-78 of ViSP-images/cube as an MPEG-1 stream whose
     container announces one frame: `run --images cube.mpeg` read that one and stopped (exit 0,
