@@ -83,8 +83,13 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
     // The near pixels point at the object in the first frame; after a loss
     // the primitive is looked for where it was going or was last seen (the
     // camera has moved since: those pixels may now lie on another edge).
-    if (!after_loss)
+    if (!after_loss) {
       for (const auto &q : init->near) hint.near.push_back(pixel(q));
+      // As close as a re-detection's gate (the README's promise): a pixel 37 px
+      // from mire-2's square took the box's bottom edge where the square's
+      // side it pointed at had no contrast.
+      hint.gate_px = task.tracker.redetect_gate_px;
+    }
     hint.roi = init->roi;
   }
   if (after_loss) {

@@ -80,6 +80,17 @@ double meanDistance(const std::vector<vpImagePoint> &points, const std::function
   return points.empty() ? 0 : sum / points.size();
 }
 
+/// Where a hinted detection looked, for its failure: where the primitive was
+/// expected (after a loss), or near the task's pixels and in its region.
+std::string whereExpected(const DetectionHint &hint, const std::string &what = "it") {
+  if (hint.predicted) return "where " + what + " was expected";
+  std::string where;
+  if (!hint.near.empty())
+    where = "within " + std::to_string(static_cast<int>(std::lround(hint.gate_px))) + " px of the near pixels";
+  if (hint.roi) where += std::string(where.empty() ? "" : " and ") + "in the region of interest";
+  return where;
+}
+
 /// Distance (pixels, first order) from (u, v) to a detected ellipse's contour.
 double ellipseGap(const DetectedEllipse &e, double u, double v) {
   const double c = std::cos(e.angle), s = std::sin(e.angle), du = u - e.u, dv = v - e.v;
@@ -184,7 +195,7 @@ TrackerSeed Detector::findLine(const DetectionHint &hint, std::string &descripti
     if (refused)
       throw DetectionFailed("no straight edge that looks like the line (" + std::to_string(refused) +
                             " refused by their appearance)");
-    throw DetectionFailed(hint.empty() ? "no straight edge found" : "no straight edge where it was expected");
+    throw DetectionFailed(hint.empty() ? "no straight edge found" : "no straight edge " + whereExpected(hint));
   }
 }
 
@@ -271,7 +282,7 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
                             " refused by their appearance)");
     if (!found)
       throw DetectionFailed(hint.empty() ? "no pair of near-parallel edges found (the two limbs of a cylinder)"
-                                         : "no pair of near-parallel edges where the cylinder was expected");
+                                         : "no pair of near-parallel edges " + whereExpected(hint, "the cylinder"));
     if (refused) record["refused_by_appearance"] = refused;
     const DetectedLine &l1 = takeLine(bi), &l2 = takeLine(bj);
     seed.lines.push_back(seedSegment(l1));
@@ -406,7 +417,7 @@ TrackerSeed Detector::findEllipse(const DetectionHint &hint, std::string &descri
       return seed;
     }
     throw DetectionFailed(hint.empty() ? "no closed contour fitted by an ellipse found"
-                                       : "no ellipse where it was expected");
+                                       : "no ellipse " + whereExpected(hint));
   }
 }
 

@@ -309,6 +309,37 @@ TEST(RunInit, AutoDetectionNearPointsOrInARegionTakesThatObject) {
   EXPECT_GT(errors.worst.at("rho1"), 20.0) << "plain auto should have taken the band (the test shows nothing)";
 }
 
+TEST(RunInit, NearPixelsTakeAnEdgeWithinTheReDetectionGateOnly) {
+  // Only a bright band's edge at u = 520 in every frame: a `near:` pixel 20 px
+  // from it takes it, one 32 px away finds nothing (it took the edge while the
+  // first detection's gate was 40 px, not the documented redetect_gate_px, 25).
+  const FrameEdit band_only = [](int, vpImage<unsigned char> &I) {
+    I = 60;
+    paintBand(I);
+  };
+  for (const auto &[u, found] : std::vector<std::pair<int, bool>>{{500, true}, {488, false}}) {
+    TempDir dir;
+    const std::string task = writeFile(
+        dir / "task.yaml",
+        std::string("name: near-gate\n") + kCamera +
+            "scene:\n  - {type: line, point: [0, 0, 0], direction: [0, 1, 0], init: {auto: true, near: [[" +
+            std::to_string(u) + ", 240]]}}\npose: {desired: [0, 0, 1, 0, 0, 0]}\ncontrol: {lambda: 0.5, dt: 0.04}\n"
+            "tracker: {redetect_frames: 2}\n");
+    renderSequence(task, cylinderTrajectory(4), dir / "seq", {}, band_only);
+    const int status = runRecorded(runOptions(task, dir / "seq/frame.%04d.png", dir / "out"));
+    const auto summary = readJson(dir / "out/summary.json");
+    if (found) {
+      EXPECT_EQ(status, kExitOk) << summary["reason"];
+      EXPECT_NEAR(summary["detected"][0]["lines"][0]["a"][0].get<double>(), 520, 2) << summary["detected"];
+    } else {
+      EXPECT_EQ(status, kExitTrackingLost);
+      EXPECT_NE(summary["reason"].get<std::string>().find("no straight edge within 25 px of the near pixels"),
+                std::string::npos)
+          << summary["reason"];
+    }
+  }
+}
+
 TEST(RunLosses, ReDetectionRefusesEveryCandidateFarFromThePrediction) {
   // The cylinder is gone from frame 6 on; only the band is left. No frame may
   // be tracked on it: the run ends untracked (exit 3) after its budget.
