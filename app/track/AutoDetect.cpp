@@ -19,7 +19,7 @@ namespace primservo {
 namespace {
 
 constexpr double kCannyLow = 40, kCannyHigh = 120;  // on the Gaussian-smoothed image, L2 gradient
-constexpr double kLimbAngle = 10.0 * M_PI / 180;    // limbs converge under perspective
+constexpr double kLimbAngle = kMaxLimbAngleDeg * M_PI / 180;  // limbs converge under perspective
 constexpr double kMinLimbGap = 4.0;                 // pixels between the two limbs
 constexpr double kMinLimbFacing = 0.5;              // of the shorter limb beside the other
 constexpr double kMinLimbContrast = 5.0;            // grey levels between a cylinder's inside and outside
@@ -319,6 +319,7 @@ std::optional<TrackerSeed> Detector::oneLimbAndTheOther(const DetectionHint &hin
         end->set_uv(end->get_u() + to.get_u() - from.get_u(), end->get_v() + to.get_v() - from.get_v());
       }
       TrackerSeed candidate;
+      candidate.placed_line = 1 - k;
       try {
         candidate.lines = {seedSegment(k == 0 ? found : across), seedSegment(k == 0 ? across : found)};
       } catch (const DetectionFailed &) {

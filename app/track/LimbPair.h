@@ -11,6 +11,11 @@
 
 namespace primservo {
 
+/// How far a cylinder's two limbs may converge in the image (perspective):
+/// detection requires it of a pair, and a limb placed rather than seen must
+/// be found within it of the other.
+constexpr double kMaxLimbAngleDeg = 10.0;
+
 /// The part of each segment that faces the other (projected on it), over the
 /// shorter one's length: 1 when one lies wholly beside the other, 0 when they
 /// do not face each other at all.

@@ -21,6 +21,7 @@
 #include <visp3/visual_features/vpFeatureLine.h>
 
 #include "ImageGeometry.h"
+#include "LimbPair.h"
 #include "LineProfiles.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
@@ -101,6 +102,17 @@ class LinesTracker : public PrimitiveTracker {
       start(I, k, seed.lines[k][0], seed.lines[k][1], "initialisation failed", seed.exact ? 1 : me_.getRange());
     }
     measure(I);
+    // A cylinder's limb placed by the lost cylinder's width (not seen) is found
+    // by the first search; found farther from the other limb's angle than a
+    // cylinder's limbs converge, it is another edge (a hand-held variant: 18°
+    // off, 32 px from the limb, and tracked there).
+    if (count_ == 2 && seed.placed_line >= 0) {
+      const double apart = vpMath::deg(std::fabs(std::remainder(measurement_.lines[0].theta - measurement_.lines[1].theta, M_PI)));
+      if (apart > kMaxLimbAngleDeg)
+        throw TrackingLost("cylinder: the limb placed by its width was found " + std::to_string(static_cast<int>(std::lround(apart))) +
+                           " deg off the other (a cylinder's limbs converge by " +
+                           std::to_string(static_cast<int>(kMaxLimbAngleDeg)) + " deg at most)");
+    }
   }
 
   void track(const vpImage<unsigned char> &I, const TrackGuide &guide) override {

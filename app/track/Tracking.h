@@ -43,6 +43,9 @@ struct TrackerSeed {
   /// Whether it is exact (from the geometry): the first search then stays
   /// within a pixel of it; otherwise it spans the search range.
   bool exact = false;
+  /// A line put where the geometry says rather than seen (a cylinder's limb
+  /// placed by the lost cylinder's width beside the one detected): -1 for none.
+  int placed_line = -1;
 };
 
 /// Seed lines along the four edges of a quadrilateral given by its corners
