@@ -16,6 +16,9 @@ constexpr double kBorder = 3.0;                   // contour points this close t
 constexpr double kMaxEllipseResidual = 1.5;       // pixels, RMS
 constexpr size_t kMinContourPoints = 16;          // an ellipse candidate has this many edge points (a dot 10 px wide)
 constexpr double kMinSemiAxisPx = 2.5;            // and a semi-axis this long at least
+constexpr double kOnEllipsePx = 2.0;              // a contour point this close to a fit lies on it
+constexpr double kMinOnFraction = 0.7;            // of a contour that must lie on its ellipse
+constexpr int kTrimPasses = 5;                    // trimmed refits of a contour partly off its ellipse
 
 }  // namespace
 
@@ -109,6 +112,39 @@ double ellipseResidual(const DetectedEllipse &e, const std::vector<cv::Point> &p
   return std::sqrt(sum / points.size());
 }
 
+/// Distance (pixels, to first order) from p to the ellipse e's contour, along its radius.
+double radialDistance(const DetectedEllipse &e, const cv::Point &p) {
+  const double c = std::cos(e.angle), s = std::sin(e.angle);
+  const double du = p.x - e.u, dv = p.y - e.v;
+  const double x = (du * c + dv * s) / e.a, y = (-du * s + dv * c) / e.b;
+  const double r = std::hypot(x, y);
+  if (r < 1e-9) return 1e9;
+  return std::fabs(r - 1) * std::hypot(e.a * x, e.b * y) / r;
+}
+
+double perimeterOf(const DetectedEllipse &e) {
+  return M_PI * (3 * (e.a + e.b) - std::sqrt((3 * e.a + e.b) * (e.a + 3 * e.b)));  // Ramanujan
+}
+
+/// OpenCV's ellipse through `points` with its residual and point count; nothing
+/// when it is degenerate, too thin, huge, or centred outside the image.
+std::optional<DetectedEllipse> ellipseThroughImpl(const std::vector<cv::Point> &points, unsigned width, unsigned height) {
+  if (points.size() < 5) return std::nullopt;
+  const cv::RotatedRect r = cv::fitEllipse(points);
+  DetectedEllipse e;
+  e.u = r.center.x;
+  e.v = r.center.y;
+  const bool width_major = r.size.width >= r.size.height;
+  e.a = 0.5 * std::max(r.size.width, r.size.height);
+  e.b = 0.5 * std::min(r.size.width, r.size.height);
+  e.angle = (r.angle + (width_major ? 0.0 : 90.0)) * M_PI / 180;
+  if (!std::isfinite(e.a) || !std::isfinite(e.b) || e.b < kMinSemiAxisPx || e.a > 2.0 * (width + height)) return std::nullopt;
+  if (e.u < 0 || e.v < 0 || e.u >= width || e.v >= height) return std::nullopt;  // the centre must be seen
+  e.residual = ellipseResidual(e, points);
+  e.points = points.size();
+  return e;
+}
+
 }  // namespace
 
 /// Convex four-corner polygons approximating the edge contours (a square seen
@@ -160,26 +196,46 @@ std::vector<DetectedEllipse> findEllipses(const cv::Mat &edges, unsigned width, 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
   std::vector<DetectedEllipse> found;
+  auto ellipseThrough = [&](const std::vector<cv::Point> &points) { return ellipseThroughImpl(points, width, height); };
   for (const auto &contour : contours) {
     if (contour.size() < kMinContourPoints) continue;
     std::vector<cv::Point> points;  // the contour without what the image border cut
     for (const auto &p : contour)
       if (p.x >= kBorder && p.y >= kBorder && p.x <= width - 1 - kBorder && p.y <= height - 1 - kBorder) points.push_back(p);
     if (points.size() < kMinContourPoints) continue;
-    const cv::RotatedRect r = cv::fitEllipse(points);
-    DetectedEllipse e;
-    e.u = r.center.x;
-    e.v = r.center.y;
-    const bool width_major = r.size.width >= r.size.height;
-    e.a = 0.5 * std::max(r.size.width, r.size.height);
-    e.b = 0.5 * std::min(r.size.width, r.size.height);
-    e.angle = (r.angle + (width_major ? 0.0 : 90.0)) * M_PI / 180;
-    if (!std::isfinite(e.a) || !std::isfinite(e.b) || e.b < kMinSemiAxisPx || e.a > 2.0 * (width + height)) continue;
-    if (e.u < 0 || e.v < 0 || e.u >= width || e.v >= height) continue;  // the centre must be seen
-    e.residual = ellipseResidual(e, points);
-    e.points = points.size();
-    const double perimeter = M_PI * (3 * (e.a + e.b) - std::sqrt((3 * e.a + e.b) * (e.a + 3 * e.b)));
-    if (e.residual > kMaxEllipseResidual || e.points < 0.25 * perimeter) continue;
+    auto fitted = ellipseThrough(points);
+    if (!fitted) continue;
+    DetectedEllipse e = *fitted;
+    if (e.residual > kMaxEllipseResidual) {
+      // Part of the contour is something else (an occluder's notch, a
+      // shadow): fitted again, a few times, on the kMinOnFraction of its
+      // points nearest the last fit (trimmed least squares), then on those
+      // within kOnEllipsePx of it; kept when that is most of the contour
+      // (ViSP-images/circle: a disc with a square notch, 23 % of its contour,
+      // whose first fit was 8.6 px RMS off).
+      std::vector<double> gaps;
+      std::vector<cv::Point> nearest;
+      for (int pass = 0; pass < kTrimPasses && fitted; ++pass) {
+        gaps.clear();
+        for (const auto &p : points) gaps.push_back(radialDistance(*fitted, p));
+        std::vector<double> sorted = gaps;
+        const size_t keep = static_cast<size_t>(kMinOnFraction * points.size());
+        std::nth_element(sorted.begin(), sorted.begin() + keep, sorted.end());
+        nearest.clear();
+        for (size_t k = 0; k < points.size(); ++k)
+          if (gaps[k] <= sorted[keep]) nearest.push_back(points[k]);
+        fitted = ellipseThrough(nearest);
+      }
+      if (!fitted) continue;
+      std::vector<cv::Point> on;
+      for (const auto &p : points)
+        if (radialDistance(*fitted, p) <= kOnEllipsePx) on.push_back(p);
+      if (on.size() < kMinContourPoints || on.size() < kMinOnFraction * points.size()) continue;
+      fitted = ellipseThrough(on);
+      if (!fitted) continue;
+      e = *fitted;
+    }
+    if (e.residual > kMaxEllipseResidual || e.points < 0.25 * perimeterOf(e)) continue;
     found.push_back(e);
   }
   auto score = [](const DetectedEllipse &e) { return e.points / (1.0 + e.residual); };

@@ -214,6 +214,24 @@ def test_every_dot_of_the_real_cube_from_automatic_detection(primservo_exe, tmp_
     assert gaps.min() > 8
 
 
+def test_real_disc_with_a_notch_is_detected_where_the_disc_is(primservo_exe, tmp_path):
+    """ViSP-images/circle/circle.pgm, one image: a white disc with a square notch cut out of its
+    right side. `init: auto` found no ellipse (the one fit through its contour, notch
+    included, was 8.6 px RMS off); it now finds the disc, and its measurement is the disc
+    (an independent trimmed OpenCV fit of the disc's edge: centre (155.2, 110.6), radius 56.7)."""
+    need_visp_images("circle")
+    task = {"name": "notched-disc", "camera": {"px": 600, "py": 600, "u0": 173.5, "v0": 126, "width": 347, "height": 252},
+            "scene": [{"type": "ellipse", "init": "auto"}], "desired_features": [0, 0, 0.0025, 0, 0.0025],
+            "desired_depth": 0.5, "control": {"lambda": 0.5, "dt": 0.04}}
+    path = tf.write_task(task, tmp_path / "notched.yaml")
+    res, run_dir = C.check(path, None, tmp_path / "run", primservo_exe, "run", VISP_IMAGES / "circle" / "circle.pgm", None)
+    assert_every_frame_tracked(res, run_dir, 1)
+    log = L.read_run(run_dir)
+    u, v = 173.5 + 600 * log.col("s_0")[0], 126 + 600 * log.col("s_1")[0]
+    radius = 2 * np.sqrt(0.5 * (log.col("s_2")[0] + log.col("s_4")[0])) * 600
+    assert np.hypot(u - 155.2, v - 110.6) < 1.0 and abs(radius - 56.7) < 1.0, (u, v, radius)
+
+
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
     """ViSP-images/video/cube.mpeg holds frames 0-78 of ViSP-images/cube as an MPEG-1 stream whose
     container announces one frame: `run --images cube.mpeg` read that one and stopped (exit 0,
