@@ -272,6 +272,25 @@ def test_real_reference_sees_the_fast_motion_and_partial_views():
     assert np.hypot(np.diff(ell["u"]), np.diff(ell["v"])).max() > 25 and ell["visible"].max() < 0.75
 
 
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("kind", ["line", "ellipse", "circle", "square_edge", "dot", "cylinder"])
+def test_real_sequences_from_init_points_a_few_pixels_off(primservo_exe, tmp_path, kind):
+    """A person's clicks are not ours: the task's init points each moved by up to 3 px (seeded),
+    every frame tracked within the same bounds."""
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    raw = yaml.safe_load((REPO / "data" / "tasks" / f"{task_name}.yaml").read_text())
+    points = np.asarray(raw["scene"][0]["init"], float)
+    moved = points + np.random.default_rng(len(kind)).uniform(-3, 3, points.shape)
+    raw["scene"][0]["init"] = np.round(moved, 1).tolist()
+    task = tf.write_task(raw, tmp_path / f"{task_name}_clicked.yaml")
+    reference = REPO / "data" / "reference" / f"{task_name}.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind), reference,
+                           tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
+    assert_every_frame_tracked(res, run_dir, frames)
+    assert_median_accuracy(run_dir, reference)
+
+
 # Automatic initialisation on the real sequences: nothing, or one pixel near the object.
 AUTO = {"line": None, "ellipse": None, "circle": [[160, 190]], "dot": [[93, 260]],
         "cylinder": [[240, 150]]}  # a pixel on the tube (a table's two edges make a longer pair)
