@@ -133,3 +133,14 @@ def test_variant_rows_count_every_frame_of_runs_that_stopped_early(tmp_path, mon
     short = M.Errors(np.array([True, True]), np.array([0.1, 0.2]), np.zeros(2), np.full(2, np.nan))
     padded = M._padded(short, 5)
     assert list(padded.tracked) == [True, True, False, False, False] and np.isnan(padded.rho_px[4])
+
+
+@pytest.mark.parametrize("args, message", [(["--step", "0"], "--step must be 1 or more"),
+                                           (["--variants", "-1"], "--variants must be 0 or more"),
+                                           (["--variants-from", "0"], "--variants-from must be 1 or more")])
+def test_compare_trackers_refuses_bad_counts_before_running_anything(tmp_path, args, message):
+    from primservo_harness.cli import main
+    with pytest.raises(SystemExit) as stop:
+        main(["compare-trackers", "--out", str(tmp_path / "out"), *args])
+    assert message in str(stop.value)
+    assert not (tmp_path / "out").exists()
