@@ -3,6 +3,7 @@ files, read back as numpy; losses in the result, bad input as ConfigError."""
 import csv
 import json
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -182,3 +183,16 @@ def test_geometric_simulate_gives_the_executables_log(primservo_exe, tmp_path):
     assert_same_log(result.log, primservo.read_log(exe_out / "log.csv"))
     # no tracker: the features are the geometry's
     np.testing.assert_allclose(result.columns("s_"), result.columns("gt_"), atol=1e-12)
+
+
+def test_run_reads_a_video_to_its_end(tmp_path):
+    """In process as from the command line: ViSP-images/video/cube.mpeg, whose container announces
+    1 of its 79 frames, is read to its end and its dot tracked on every frame."""
+    video = Path("/usr/share/visp-images-data/ViSP-images/video/cube.mpeg")
+    if not video.is_file():
+        pytest.skip(f"{video} is missing: install Debian's visp-images-data (scripts/setup.sh does)")
+    result = primservo.run(REPO / "data" / "tasks" / "real_cube_dot.yaml", video, out=tmp_path / "video")
+    assert result.exit_status == 0 and not result.tracking_lost
+    assert result.summary["frames"]["read"] == 79 == len(result.log["iter"])
+    assert result.summary["frames"]["last"] == 78
+    assert np.all(result.log["tracked"] == 1)
