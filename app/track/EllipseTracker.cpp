@@ -38,6 +38,8 @@ constexpr int kArcSamples = 360;
 constexpr double kSeedGapPx = 10.0;           // an initialised ellipse this far from its seed's centre took something else
 constexpr double kRetryShapeFraction = 0.2;    // a whole ellipse this far from its predicted moments is searched again
 constexpr double kStrayPx = 3, kStrayFraction = 0.5;  // a small ellipse's edge this far off its moved prediction is a stray
+constexpr int kRobustPasses = 4;              // robustWholeFit's refits
+constexpr double kRobustFloorPx = 1.0;        // no edge within this of the fit is dropped
 constexpr double kSmallEllipsePx = 12;         // semi-axis under which vpMeEllipse fails (its sites crowd): site by site
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
@@ -471,6 +473,32 @@ class EllipseTracker : public PrimitiveTracker {
 
   /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
   /// again. Returns whether ViSP's own ellipse strays from the refined one.
+  /// The ellipse through a whole contour's edges, those beyond 3 robust
+  /// sigmas (and kRobustFloorPx) of the fit dropped and the fit made again
+  /// until the kept set stays (at most kRobustPasses). An occluder across a
+  /// drawn ellipse puts its own straight edge among the sites (mire-2's disc
+  /// under a dark bar sliding over a fifth of it: 2.4 px off, frame by frame,
+  /// while tracked). Not for a sphere, whose faint shaded limb scatters its
+  /// sites: dropping them cost the hand-held sphere 0.3 px on its worst frame.
+  std::optional<ImageEllipse> robustWholeFit(std::vector<vpImagePoint> &edges) const {
+    auto fitted = fitEllipse(edges, cam_, EllipseSolver::normal_equations);
+    for (int pass = 0; pass < kRobustPasses && fitted; ++pass) {
+      const PixelEllipse e = toPixels(cam_, *fitted);
+      std::vector<double> gaps;
+      for (const auto &p : edges) gaps.push_back(pixelDistance(e, p));
+      const double limit = std::max(3 * 1.4826 * median(gaps), kRobustFloorPx);
+      std::vector<vpImagePoint> kept;
+      for (size_t k = 0; k < edges.size(); ++k)
+        if (gaps[k] <= limit) kept.push_back(edges[k]);
+      if (kept.size() == edges.size() || kept.size() < kMinSites) break;
+      auto refit = fitEllipse(kept, cam_, EllipseSolver::normal_equations);
+      if (!refit) break;
+      edges = std::move(kept);
+      fitted = refit;
+    }
+    return fitted;
+  }
+
   bool measure(const vpImage<unsigned char> &I) {
     const vpImagePoint c = ellipse_->getCenter();
     const vpColVector n = ellipse_->get_nij();
@@ -495,7 +523,9 @@ class EllipseTracker : public PrimitiveTracker {
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
     // A whole contour is well conditioned: the normal equations do, cheaper than OpenCV's SVD.
-    const auto fitted = arc_.whole() ? fitEllipse(edges, cam_, EllipseSolver::normal_equations) : fitCut(edges, tracked);
+    const auto fitted = !arc_.whole()                  ? fitCut(edges, tracked)
+                        : model_ == EllipseModel::general ? robustWholeFit(edges)
+                                                          : fitEllipse(edges, cam_, EllipseSolver::normal_equations);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);
     auto &distances = distances_;
     distances.clear();

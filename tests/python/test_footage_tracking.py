@@ -232,6 +232,37 @@ def test_real_disc_with_a_notch_is_detected_where_the_disc_is(primservo_exe, tmp
     assert np.hypot(u - 155.2, v - 110.6) < 1.0 and abs(radius - 56.7) < 1.0, (u, v, radius)
 
 
+@pytest.mark.issue8_tracker
+def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path):
+    """mire-2's disc (frames 1-60) with a dark bar painted sliding in from its right side over its
+    last 40 frames, up to 14 % of its width: its edge is among the disc's sites. The centre stays
+    within 0.5 px of the reference on every frame (it drifted 1-2 px, frame by frame, with the
+    bar's sites in the fit); the edges off the fit are dropped before the fit is made again."""
+    import cv2
+    need_visp_images("mire-2")
+    reference = L.read_log_csv(REPO / "data" / "reference" / "real_circle.csv")
+    row = {int(f): j for j, f in enumerate(reference["frame"])}
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in range(1, 61):
+        image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
+        if f > 20:
+            j = row[f]
+            u, v, b = reference["u"][j], reference["v"][j], reference["b"][j]
+            left = int(round(u + b * (1.0 - 0.28 * (f - 20) / 40)))  # covers up to 14 % of the width
+            cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), 40, -1)
+        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    task = REPO / "data" / "tasks" / "real_circle.yaml"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
+                           REPO / "data" / "reference" / "real_circle.csv", tol=TOL)
+    assert_every_frame_tracked(res, run_dir, 60)
+    log = L.read_run(run_dir)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_circle.csv", names)
+    centre_px = C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+    assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
+
+
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
     """ViSP-images/video/cube.mpeg holds frames 0-78 of ViSP-images/cube as an MPEG-1 stream whose
     container announces one frame: `run --images cube.mpeg` read that one and stopped (exit 0,
