@@ -393,6 +393,30 @@ class LinesTracker : public PrimitiveTracker {
       fitted = fitLine(consensus_, cam_, tracked);
     }
     ImageLine result = fitted ? *fitted : tracked;
+    // Sites split between two edges (along part of the line another edge came
+    // within the search range with a contrast nearer the sites' last one, which
+    // is what ViSP 3.5.0's sites take): the fit lies between the two, its median
+    // site over a pixel off. The line most edges lie on wins, refitted on them;
+    // of two alike, the nearer to where the line was (mbt-depth/castel's roof).
+    if (fitted && medianDistance(result, edges) > kSupportPx) {
+      if (auto consensus = bestSupportedLine(edges, previous_.size() == count_ ? previous_[k] : tracked);
+          consensus && support(*consensus, edges) > support(result, edges)) {
+        // The other edge's sites leave the line (ViSP drops them) and the fit.
+        const LineDistance to_consensus(cam_, *consensus);
+        size_t kept = 0;
+        for (size_t i = 0; i < edges.size(); ++i) {
+          if (to_consensus(edges[i]) > kSupportPx) {
+            sources[i]->setState(vpMeSite::M_ESTIMATOR);
+            continue;
+          }
+          edges[kept] = edges[i];
+          sources[kept++] = sources[i];
+        }
+        edges.resize(kept);
+        sources.resize(kept);
+        if (auto refit = fitLine(edges, cam_, tracked)) result = *refit;
+      }
+    }
     auto &distances = distances_;
     distances.clear();
     const LineDistance to_fit(cam_, result);
@@ -474,6 +498,41 @@ class LinesTracker : public PrimitiveTracker {
       frames_since_learnt_[k] = 0;
       learnt_at_[k] = line;
     }
+  }
+
+  /// The median distance (pixels) from `points` to `line`.
+  double medianDistance(const ImageLine &line, const std::vector<vpImagePoint> &points) {
+    const LineDistance to(cam_, line);
+    sorted_.clear();
+    for (const auto &p : points) sorted_.push_back(to(p));
+    return medianInPlace(sorted_);
+  }
+
+  /// The line through two of `points` that most of them lie on (within
+  /// kSupportPx); of those alike, the nearest to `near` at the points' ends.
+  /// Every pair when there are few points, pairs at a stride when many (the
+  /// cost stays under about 2000 pairs).
+  std::optional<ImageLine> bestSupportedLine(const std::vector<vpImagePoint> &points, const ImageLine &near) const {
+    const size_t n = points.size();
+    if (n < kMinSites) return std::nullopt;
+    const size_t stride = std::max<size_t>(1, n * n / 4000);
+    std::optional<ImageLine> best;
+    size_t best_support = 0;
+    double best_gap = INFINITY;
+    const std::array<vpImagePoint, 2> ends{points.front(), points.back()};
+    for (size_t i = 0; i < n; i += stride)
+      for (size_t j = i + 1; j < n; j += stride) {
+        if (vpImagePoint::distance(points[i], points[j]) < 2 * settings_.sample_step) continue;
+        const ImageLine candidate = lineThrough(points[i], points[j]);
+        const size_t supported = support(candidate, points);
+        const double gap = lineGap(near, candidate, ends);
+        if (supported > best_support || (supported == best_support && gap < best_gap)) {
+          best = candidate;
+          best_support = supported;
+          best_gap = gap;
+        }
+      }
+    return best;
   }
 
   /// How many of `points` lie within kSupportPx of `line`.
