@@ -35,7 +35,7 @@ def _check(a):
 def _reference(a):
     from .realref import make_reference, read_frames
     from .taskfile import load_task
-    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out, dark=a.dark)
+    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out, dark=a.dark, edge=a.edge)
     print(f"{a.out}: {len(rows)} frames ({rows[0]['frame']}-{rows[-1]['frame']})")
     return 0
 
@@ -141,6 +141,9 @@ def build_parser():
     r.add_argument("--dark", action="store_true",
                    help="the line is the side of a dark object on a light one, or the cylinder is darker than "
                         "what lies around it (default: a bright object)")
+    r.add_argument("--edge", action="store_true",
+                   help="the line is an edge between two surfaces, with no object to segment: followed as a "
+                        "cylinder's limb is (Canny edges of its polarity near the previous frame's line)")
     r.set_defaults(func=_reference)
 
     m = sub.add_parser("compare-trackers", help="primservo run (defaults) against bare ViSP moving edges on fast footage")

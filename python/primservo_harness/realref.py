@@ -22,6 +22,10 @@ grey levels on the two sides, :func:`refine_along_normals`). Then:
   task's features ``x, y, n20, n11, n02`` (ViSP's vpFeatureEllipse: centre and centred
   second moments over the area, normalised) and in pixels (``u, v, a, b, angle_deg``), with
   ``visible`` the fraction of the fitted ellipse inside the image;
+- with ``edge`` (``reference --edge``), a line that is an edge between two surfaces, with no
+  object to segment (a platform's front edge under a lit top, mbt-depth/castel): followed
+  as a cylinder's limb is (below), its brighter side read off the first frame beside the
+  init points;
 - a cylinder (``type: cylinder``, two init points on each limb): each limb followed on its
   own, without segmentation (a dark sleeve or a textured box against a limb changes what
   lies beside it along its length): Canny's edge pixels near the previous frame's limb
@@ -46,6 +50,8 @@ LOCAL_PX = 20       # px: and its threshold is Otsu's of the pixels this near th
 MAX_TURN_DEG = 5    # degrees: a cylinder's limb turns less than this from frame to frame
 MAX_GRADIENT_TURN_DEG = 30  # degrees: a limb's edge pixel has its gradient this near the limb's normal
 CANNY_LOW, CANNY_HIGH = 20, 60  # a limb's edges (grey levels per pixel of the smoothed frame)
+EDGE_SIDE_PX = 5     # px: an edge's two sides are compared this far off it in the first frame
+EDGE_SIDE_FAR_PX = 1e4  # px: and its bright side is marked by a point this far off it
 MIN_ELLIPSE_POINTS = 12  # contour points an ellipse is fitted to, at least (a dot 6 px across has 16)
 
 
@@ -265,7 +271,7 @@ def limb_edge_points(img, near, inward, dark):
 
 
 def follow_limb(frames, init, inside, cam, dark):
-    """[(ρ, θ, visible px)] of a cylinder's limb over ``frames``, from its ``init`` segment
+    """[(ρ, θ, visible px, a point on it)] of a cylinder's limb over ``frames``, from its ``init`` segment
     in the first frame (``inside``: a pixel inside the cylinder's image): Canny's edge pixels
     along the previous frame's line with the limb's polarity (:func:`limb_edge_points`),
     their longest straight run turning less than ``MAX_TURN_DEG``, refined to sub-pixel
@@ -301,7 +307,7 @@ def follow_limb(frames, init, inside, cam, dark):
         near = (np.array([x0, y0], float), d, (float(along.min()), float(along.max())))
         rho, theta = line_features(near[0], d, cam, theta_ref)
         theta_ref = theta
-        out.append((rho, theta, float(along.max() - along.min())))
+        out.append((rho, theta, float(along.max() - along.min()), near[0]))
     return out
 
 
@@ -314,11 +320,40 @@ def _cylinder_rows(prim, frames, cam, dark):
     rows = []
     for (number, _), l1, l2 in zip(frames, *limbs):
         row = {"frame": number}
-        for i, (rho, theta, visible) in ((1, l1), (2, l2)):
+        for i, (rho, theta, visible, _) in ((1, l1), (2, l2)):
             row.update({f"rho{i}": rho, f"theta{i}": theta})
-        for i, (rho, theta, visible) in ((1, l1), (2, l2)):
+        for i, (rho, theta, visible, _) in ((1, l1), (2, l2)):
             row.update({f"rho{i}_px": rho * cam.px, f"theta{i}_deg": np.degrees(theta), f"visible{i}_px": visible})
         rows.append(row)
+    return rows
+
+
+def bright_side(img, init, offset=EDGE_SIDE_PX):
+    """A point far on the brighter side of the segment ``init`` in ``img`` (the side whose
+    pixels ``offset`` px off the segment's middle half are brighter on average): far, so that
+    it stays on that side as the edge moves from frame to frame."""
+    a, b = np.asarray(init, float)
+    d = (b - a) / np.hypot(*(b - a))
+    n = np.array([-d[1], d[0]])
+    h, w = img.shape
+    means = []
+    for sign in (1, -1):
+        pts = [a + t * (b - a) + sign * offset * n for t in np.linspace(0.25, 0.75, 21)]
+        grey = [img[int(round(p[1])), int(round(p[0]))] for p in pts if 0 <= p[0] < w and 0 <= p[1] < h]
+        means.append(np.mean(grey) if grey else -1.0)
+    sign = 1 if means[0] >= means[1] else -1
+    return (a + b) / 2 + sign * EDGE_SIDE_FAR_PX * n
+
+
+def _edge_line_rows(prim, frames, cam):
+    """A line that is an edge between two surfaces, followed as a limb (:func:`follow_limb`)
+    with its brighter side towards the limb's inside."""
+    init = prim["init"]
+    inside = bright_side(frames[0][1], init)
+    rows = []
+    for (number, _), (rho, theta, visible, p) in zip(frames, follow_limb(frames, init, inside, cam, dark=False)):
+        rows.append({"frame": number, "rho": rho, "theta": theta, "rho_px": rho * cam.px,
+                     "theta_deg": np.degrees(theta), "visible_px": visible, "u": p[0], "v": p[1]})
     return rows
 
 
@@ -332,16 +367,23 @@ def _write_rows(rows, out_csv):
             wr.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
-def make_reference(task, frames, out_csv, dark=False):
+def make_reference(task, frames, out_csv, dark=False, edge=False):
     """Write the reference CSV of a sequence (``frames``: [(number, grey image)]) for the
     task's only primitive (a line, an ellipse or a cylinder with init points); returns the
     rows. ``dark``: the object is the dark side of the edge (a line: a dark square's side,
     followed from frame to frame near where it was; a cylinder: a dark tube on a light
     background). A cylinder's limbs are each followed as such a side (:func:`follow_limb`),
-    in the order of the init points (two per limb)."""
+    in the order of the init points (two per limb). ``edge``: a line that is an edge between
+    two surfaces (:func:`_edge_line_rows`)."""
     prim = task.raw["scene"][0]
     kind = prim["type"]
     cam = task.camera
+    if edge:
+        if kind != "line" or not isinstance(prim.get("init"), list) or dark:
+            raise ReferenceFitError("--edge is for a line with init points (and not with --dark)")
+        rows = _edge_line_rows(prim, frames, cam)
+        _write_rows(rows, out_csv)
+        return rows
     if kind == "cylinder":
         rows = _cylinder_rows(prim, frames, cam, dark)
         _write_rows(rows, out_csv)

@@ -6,6 +6,7 @@ within 1 px, no row on another object (issue 8). Marked `issue8_tracker` (confte
 
 $PRIMSERVO_TRACKER='{"range": 35}' merges tracker keys into the tasks, to check the harness
 side of these tests with the tracker as it was before issue 8."""
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -342,3 +343,113 @@ def test_real_sequences_from_automatic_detection(primservo_exe, tmp_path, kind):
                            REPO / "data" / "reference" / f"{task_name}.csv", tol={**TOL, **TOL_REAL_WORST.get(kind, {})})
     assert_every_frame_tracked(res, run_dir, frames)
     assert_median_accuracy(run_dir, REPO / "data" / "reference" / f"{task_name}.csv")
+
+
+# ViSP-images/mbt-depth/castel: a model castle seen by a hand-held camera (30 frames, from 0),
+# edges of a painted model beside others of much the same contrast. The platform's front
+# edge has a reference (`reference --edge`); it is not straight to a pixel (the reference's
+# own edge points lie up to 0.8 px off its fit, and the two fits span different extents),
+# so its bounds are 1.5 px / 0.3° on every frame and 1 px / 0.2° on the median one. The
+# roof's ridge (the bricks' edge 20 px above it) and the picture frame's edge (flowers and
+# scissors beside it) have none: they are checked for a jump instead.
+CASTEL = "mbt-depth/castel/castel"
+CASTEL_FRAMES = 30
+CASTEL_PLATFORM_TOL = {"line_px": 1.5, "line_deg": 0.3}
+CASTEL_NEAR = [[300, 360]]  # a pixel just below the platform's edge in frame 0
+# The castle moves under 7 px a frame at --step 3 (read from the platform's reference);
+# the edges beside the roof and the picture frame lie 15-30 px off.
+CASTEL_MAX_SHIFT_PX = 10
+
+
+def castel_images():
+    need_visp_images(CASTEL)
+    return VISP_IMAGES / CASTEL / "image_%04d.pgm"
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("step", [1, 3])
+@pytest.mark.parametrize("init", ["points", "auto"])
+def test_real_castel_platform_edge(primservo_exe, tmp_path, init, step):
+    """The platform's front edge, from the task's points or from automatic detection near a
+    pixel below it, every frame (and every third) tracked against the reference."""
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_castel_platform.yaml").read_text())
+    if init == "auto":
+        raw["scene"][0]["init"] = {"auto": True, "near": CASTEL_NEAR}
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    task = tf.write_task(raw, tmp_path / "real_castel_platform.yaml")
+    reference = REPO / "data" / "reference" / "real_castel_platform.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", castel_images(), reference,
+                           tol={**TOL, **CASTEL_PLATFORM_TOL}, extra=["--first", "0", "--step", str(step)])
+    assert_every_frame_tracked(res, run_dir, len(range(0, CASTEL_FRAMES, step)))
+    log = L.read_run(run_dir)
+    truth = L.read_log_csv(reference)
+    rows = C.frame_numbers(log)
+    aligned = np.array([align_line(truth["rho"][f], truth["theta"][f], r, t)
+                        for f, r, t in zip(rows, log.col("s_0"), log.col("s_1"))])
+    px = tf.load_task(task).camera.px
+    assert np.median(np.abs(log.col("s_0") - aligned[:, 0])) * px < 1.0
+    assert np.degrees(np.median(np.abs(log.col("s_1") - aligned[:, 1]))) < 0.2
+
+
+def line_shifts_px(log, cam, points):
+    """For each logged frame after the first, the largest distance (px) from its line to
+    the previous frame's at the two pixels ``points`` put on the previous line."""
+    rho, theta = np.asarray(log.col("s_0")), np.asarray(log.col("s_1"))
+    shifts = []
+    for k in range(1, len(rho)):
+        c0, s0, c1, s1 = np.cos(theta[k - 1]), np.sin(theta[k - 1]), np.cos(theta[k]), np.sin(theta[k])
+        worst = 0.0
+        for u, v in points:
+            x, y = (u - cam.u0) / cam.px, (v - cam.v0) / cam.py
+            d = x * c0 + y * s0 - rho[k - 1]
+            x, y = x - d * c0, y - d * s0  # onto the previous line
+            worst = max(worst, abs(x * c1 + y * s1 - rho[k]) * cam.px)
+        shifts.append(worst)
+    return np.array(shifts)
+
+
+# The roof at --step 3 is not here: its frame 27 is lost (the sites scatter over the ridge and
+# the bricks in the wide search; it is the sequence's last frame, so the run exits 3).
+CASTEL_STEPS = [("real_castel_roof", 1), ("real_castel_roof", 2),
+                ("real_castel_picture", 1), ("real_castel_picture", 2), ("real_castel_picture", 3)]
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("name,step", CASTEL_STEPS)
+def test_real_castel_edges_followed_without_a_jump(primservo_exe, tmp_path, name, step):
+    """Edges with another of much the same contrast 15-30 px beside them: every frame tracked,
+    none of them a jump there. The search as wide as the motion model's worst case took the
+    roof's sites onto the bricks above it at --step 2, and the picture frame's onto the
+    flowers' edge 40 px off at --step 3 (both logged tracked); sites split between two edges
+    lost frames of both at --step 1."""
+    task = REPO / "data" / "tasks" / f"{name}.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(castel_images()), "--first", "0",
+                           "--step", str(step), "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    log = L.read_run(run_dir)
+    assert len(log) == len(range(0, CASTEL_FRAMES, step)) and np.all(log.col("tracked") == 1), proc.stderr
+    assert not log.summary.get("losses"), log.summary.get("losses")
+    loaded = tf.load_task(task)
+    shifts = line_shifts_px(log, loaded.camera, loaded.raw["scene"][0]["init"])
+    assert shifts.max() < CASTEL_MAX_SHIFT_PX, np.round(shifts, 1)
+
+
+def test_castel_platform_reference_is_what_the_maker_makes(tmp_path):
+    """data/reference/real_castel_platform.csv is `primservo-harness reference --edge` of the images."""
+    task = tf.load_task(REPO / "data" / "tasks" / "real_castel_platform.yaml")
+    rows = realref.make_reference(task, realref.read_frames(str(castel_images())), tmp_path / "r.csv", edge=True)
+    shipped = L.read_log_csv(REPO / "data" / "reference" / "real_castel_platform.csv")
+    assert list(shipped["frame"].astype(int)) == list(range(CASTEL_FRAMES)) == [r["frame"] for r in rows]
+    for key in ("rho", "theta"):
+        np.testing.assert_allclose([r[key] for r in rows], shipped[key], rtol=0, atol=1e-8)
+
+
+def test_edge_reference_follows_the_brighter_side():
+    """`reference --edge` reads the edge's brighter side off the first frame: a point far on it."""
+    img = np.full((100, 100), 40, np.uint8)
+    img[:50] = 200  # bright above the edge at v = 50
+    far = realref.bright_side(img, [[10, 50], [90, 50]])
+    assert far[1] < -1000 and abs(far[0] - 50) < 1e-6
+    far = realref.bright_side(255 - img, [[10, 50], [90, 50]])
+    assert far[1] > 1000
