@@ -52,6 +52,10 @@ constexpr int kRelearnFrames = 10;
 // line's template is under kMaxMismatch (√(1 − R²)) and its contrast within
 // a factor kMaxGainRatio of the template's.
 constexpr double kMaxMismatch = 0.35, kMaxGainRatio = 2.5;
+// A tracked line's look is in doubt beyond kDoubtfulMismatch or a contrast off
+// the template's by kDoubtfulGainRatio (its frames on the line: 0.05-0.2, gain
+// 0.9-1.3; castel's roof edge on the bricks above it: 0.25, gain 1.7).
+constexpr double kDoubtfulMismatch = 0.2, kDoubtfulGainRatio = 1.5;
 
 vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
   // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
@@ -163,31 +167,51 @@ class LinesTracker : public PrimitiveTracker {
                             : std::vector<Attempt>{{&before.lines[k], back_range, Contrast::steady}};
       const vpMeLine snapshot(*lines_[k]);
       std::string failure;
-      bool held = false, first = true;
+      bool held = false, first = true, held_first = false;
       for (const auto &attempt : attempts) {
         if (!first) lines_[k] = std::make_unique<vpMeLine>(snapshot);
-        first = false;
         try {
-          RangeFor range(me_, attempt.range, attempt.contrast);
-          if (lineGap(before.lines[k], *attempt.target, segment) > kReplacePx)
-            moveSites(*lines_[k], before.lines[k], *attempt.target);
-          lines_[k]->track(I);
-          measureLine(I, k);
-          judgeLine(k);
+          searchLine(I, k, before.lines[k], attempt.target, attempt.range, attempt.contrast, segment);
           if (judge_by_looks && !looksLikeItself(I, k))
             throw TrackingLost("line " + std::to_string(k) +
                                ": out of view (predicted; what lies where it was does not look like it)");
-          learnTemplate(I, k);
-          followMeasurement(k);
           held = true;
+          held_first = first;
           break;
         } catch (const TrackingLost &lost) {
           failure = lost.what();
         } catch (const vpException &e) {
           failure = "line " + std::to_string(k) + ": " + what(e);
         }
+        first = false;
       }
       if (!held) throw TrackingLost(failure);
+      // A first search wider than the configured range may take the sites onto
+      // the next edge of the same contrast: the motion model's 24 px on a
+      // slowly moving view took castel's roof edge onto the roof's bricks 20 px
+      // above it, whose look across the edge differs from the line's (its
+      // template) but not enough to be refused. When the fit's look is in
+      // doubt, the search is made again over the configured range and the fit
+      // that looks more like the line is kept (a wider search could find a
+      // parallel bar that looks like it: none is tried).
+      const unsigned narrow = static_cast<unsigned>(settings_.range);
+      if (held_first && predicted_in_view && guide.range > narrow) {
+        const double wide_mismatch = mismatchToTemplate(I, k);
+        if (wide_mismatch > kDoubtfulMismatch) {
+          const LineAttempt wide = saveAttempt(k);
+          double narrow_mismatch = INFINITY;
+          try {
+            lines_[k] = std::make_unique<vpMeLine>(snapshot);
+            searchLine(I, k, before.lines[k], &predicted, narrow, Contrast::steady, segment);
+            narrow_mismatch = mismatchToTemplate(I, k);
+          } catch (const TrackingLost &) {
+          } catch (const vpException &) {
+          }
+          if (!(narrow_mismatch < wide_mismatch && narrow_mismatch <= kMaxMismatch)) restoreAttempt(k, wide);
+        }
+      }
+      learnTemplate(I, k);
+      followMeasurement(k);
     }
   }
 
@@ -500,6 +524,38 @@ class LinesTracker : public PrimitiveTracker {
     }
   }
 
+  /// One search of line k: its sites moved from where it was (`from`) to
+  /// `target` when that is away, searched `range` wide, refined, fitted and
+  /// judged (throws TrackingLost, or ViSP's exception).
+  void searchLine(const vpImage<unsigned char> &I, size_t k, const ImageLine &from, const ImageLine *target,
+                  unsigned range, Contrast contrast, const std::array<vpImagePoint, 2> &segment) {
+    RangeFor search(me_, range, contrast);
+    if (lineGap(from, *target, segment) > kReplacePx) moveSites(*lines_[k], from, *target);
+    lines_[k]->track(I);
+    measureLine(I, k);
+    judgeLine(k);
+  }
+
+  /// What one search of line k left: its moving edges and its measurement.
+  struct LineAttempt {
+    vpMeLine line;
+    ImageLine measured, visp;
+    double residual, blur;
+    std::vector<vpImagePoint> inliers;
+  };
+  LineAttempt saveAttempt(size_t k) const {
+    return {*lines_[k], measurement_.lines[k], visp_lines_[k], residuals_[k], blur_[k], line_inliers_[k]};
+  }
+  void restoreAttempt(size_t k, const LineAttempt &a) {
+    lines_[k] = std::make_unique<vpMeLine>(a.line);
+    measurement_.lines[k] = a.measured;
+    visp_lines_[k] = a.visp;
+    residuals_[k] = a.residual;
+    blur_[k] = a.blur;
+    line_inliers_[k] = a.inliers;
+    inliers_ = a.inliers;
+  }
+
   /// The median distance (pixels) from `points` to `line`.
   double medianDistance(const ImageLine &line, const std::vector<vpImagePoint> &points) {
     const LineDistance to(cam_, line);
@@ -539,6 +595,21 @@ class LinesTracker : public PrimitiveTracker {
   size_t support(const ImageLine &line, const std::vector<vpImagePoint> &points) const {
     const LineDistance to(cam_, line);
     return static_cast<size_t>(std::count_if(points.begin(), points.end(), [&](const vpImagePoint &p) { return to(p) <= kSupportPx; }));
+  }
+
+  /// How unlike its template line k as measured now looks across its width
+  /// (compareWithTemplate's mismatch; infinite for a contrast unlike the
+  /// template's, 0 when nothing can say).
+  double mismatchToTemplate(const vpImage<unsigned char> &I, size_t k) const {
+    if (!templates_[k] || k >= line_inliers_.size()) return 0;
+    ImageLine aligned = measurement_.lines[k];
+    alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
+    const auto fit = compareWithTemplate(I, cam_, aligned, line_inliers_[k], *templates_[k]);
+    if (!fit) return 0;
+    auto within = [&](double ratio) { return fit->gain > 1 / ratio && fit->gain < ratio; };
+    if (!within(kMaxGainRatio)) return INFINITY;
+    // A contrast in doubt makes the look in doubt, whatever the profile's shape.
+    return within(kDoubtfulGainRatio) ? fit->mismatch : std::max(fit->mismatch, 2 * kDoubtfulMismatch);
   }
 
   /// Whether line k as measured now fits its own template over its width
