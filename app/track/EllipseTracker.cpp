@@ -6,7 +6,7 @@
 // edges searched every degree of the part in view (its centre and axes rest on
 // that part alone), and an arc too short for vpMeEllipse (under 120° of its
 // parameter) is searched site by site (EllipseArcSearch) instead; so is a small
-// ellipse (a dot, a semi-axis under 12 px), holding to its contour's polarity.
+// ellipse (a dot, a semi-axis under 16 px), holding to its contour's polarity.
 // A sphere's cut contour is fitted as a sphere's image (SphereImageFit).
 
 #include <algorithm>
@@ -40,7 +40,9 @@ constexpr double kRetryShapeFraction = 0.2;    // a whole ellipse this far from 
 constexpr double kStrayPx = 3, kStrayFraction = 0.5;  // a small ellipse's edge this far off its moved prediction is a stray
 constexpr int kRobustPasses = 4;              // robustWholeFit's refits
 constexpr double kRobustFloorPx = 1.0;        // no edge within this of the fit is dropped
-constexpr double kSmallEllipsePx = 12;         // semi-axis under which vpMeEllipse fails (its sites crowd): site by site
+// The semi-axis under which vpMeEllipse fails (its sites crowd): site by site.
+// 12 px left mbt-depth/castel's 13 x 12 px port to it, and it lost 9 of 30 frames.
+constexpr double kSmallEllipsePx = 16;
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {

@@ -435,6 +435,39 @@ def test_real_castel_edges_followed_without_a_jump(primservo_exe, tmp_path, name
     assert shifts.max() < CASTEL_MAX_SHIFT_PX, np.round(shifts, 1)
 
 
+def ellipse_track(log, cam):
+    """Per logged frame: the ellipse's centre (u, v) and semi-axes (a >= b), pixels."""
+    out = []
+    for x, y, n20, n11, n02 in zip(*(log.col(f"s_{i}") for i in range(5))):
+        low, high = np.linalg.eigvalsh([[n20, n11], [n11, n02]])
+        out.append((cam.u0 + x * cam.px, cam.v0 + y * cam.py, 2 * np.sqrt(high) * cam.px, 2 * np.sqrt(max(low, 0)) * cam.px))
+    return np.array(out)
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("step", [1, 3])
+def test_real_castel_port_from_automatic_detection(primservo_exe, tmp_path, step):
+    """The tower's round port, 13 x 12 px, found by detection near a pixel of it: every frame
+    tracked, its centre moving no more than the castle (under 7 px a frame at --step 3), its
+    size that of the disc throughout. Tracked with vpMeEllipse (semi-axes from 12 px) it lost
+    9 of its 30 frames ("The points do not belong to an ellipse!"); ellipses under 16 px are
+    now tracked site by site, as dots are. At --step 2 its first tracked frame is still lost
+    (the search, as wide as an unknown motion needs, takes the plate's edges; refused by the
+    gate, re-detected on the next frame)."""
+    task = REPO / "data" / "tasks" / "real_castel_port.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(castel_images()), "--first", "0",
+                           "--step", str(step), "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    log = L.read_run(run_dir)
+    assert len(log) == len(range(0, CASTEL_FRAMES, step)) and np.all(log.col("tracked") == 1), proc.stderr
+    assert not log.summary.get("losses"), log.summary.get("losses")
+    track = ellipse_track(log, tf.load_task(task).camera)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 8, np.round(track, 1)
+    assert track[:, 2].min() > 11 and track[:, 2].max() < 17 and track[:, 3].min() > 10 and track[:, 3].max() < 14, \
+        np.round(track, 1)
+
+
 def test_castel_platform_reference_is_what_the_maker_makes(tmp_path):
     """data/reference/real_castel_platform.csv is `primservo-harness reference --edge` of the images."""
     task = tf.load_task(REPO / "data" / "tasks" / "real_castel_platform.yaml")
