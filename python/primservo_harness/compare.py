@@ -41,8 +41,9 @@ VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
         ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
         ("real-dot", "real_dot", "mire-2"), ("real-cube-dot", "real_cube_dot", "cube"),
-        ("real-cylinder", "real_cylinder", "mbt/cube")]
-REAL_PATTERN = {"mbt/cube": "image%04d.pgm"}  # file names, when not image.%04d.pgm
+        ("real-cylinder", "real_cylinder", "mbt/cube"),
+        ("real-castel-platform", "real_castel_platform", "mbt-depth/castel/castel")]
+REAL_PATTERN = {"mbt/cube": "image%04d.pgm", "mbt-depth/castel/castel": "image_%04d.pgm"}  # when not image.%04d.pgm
 HANDHELD = ["line", "cylinder", "sphere"]
 
 
