@@ -33,6 +33,10 @@ namespace {
 constexpr double kWeakSiteFraction = 0.4;  // of the median site strength: weaker sites are not this edge
 constexpr double kOutlierPx = 2.0;  // a refined site farther than this (and 3 robust sigmas) from the fit is dropped
 constexpr double kSupportPx = 1.0;  // an edge point this near a line supports it
+constexpr double kMaxConvergenceChangeDeg = 4.0;  // a cylinder's limbs' angle between them, per frame
+// Sites split between two edges: the one kept lies this near the prediction,
+// or turned this little from it (fast motion shifts a line, not its angle).
+constexpr double kConsensusNearPx = 2.0, kConsensusTurnDeg = 1.0;
 // A fit is kept while its angle is known within kMaxAngleSigmaDeg (one standard
 // error), its sites' scatter taken as at least kMinScatterPx.
 constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2;
@@ -213,6 +217,7 @@ class LinesTracker : public PrimitiveTracker {
       learnTemplate(I, k);
       followMeasurement(k);
     }
+    judgeConvergence(before);
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
@@ -420,11 +425,22 @@ class LinesTracker : public PrimitiveTracker {
     // Sites split between two edges (along part of the line another edge came
     // within the search range with a contrast nearer the sites' last one, which
     // is what ViSP 3.5.0's sites take): the fit lies between the two, its median
-    // site over a pixel off. The line most edges lie on wins, refitted on them;
-    // of two alike, the nearer to where the line was (mbt-depth/castel's roof).
-    if (fitted && medianDistance(result, edges) > kSupportPx) {
-      if (auto consensus = bestSupportedLine(edges, previous_.size() == count_ ? previous_[k] : tracked);
-          consensus && support(*consensus, edges) > support(result, edges)) {
+    // site over a pixel off. The line most edges lie on wins, refitted on them,
+    // when it lies where the search expected the line (within kConsensusNearPx
+    // of the prediction over the sites' extent, or parallel to it within
+    // kConsensusTurnDeg, and nearer than that fit): castel's roof and picture
+    // frame, 0.05-1.5 px from it; a fast hand-held limb 20 px from it and
+    // parallel. A weak limb's scattered sites over texture, or sites split
+    // between a fast line and a distractor, also put a line through many of
+    // them, turned 2.6-9.5° from the prediction: taken, such lines put
+    // hand-held limbs 4-5° off and on the distractor (fresh variants 9-16).
+    if (fitted && expected_ && medianDistance(result, edges) > kSupportPx) {
+      const std::array<vpImagePoint, 2> extent{edges.front(), edges.back()};
+      if (auto consensus = bestSupportedLine(edges, *expected_);
+          consensus && support(*consensus, edges) > support(result, edges) &&
+          (lineGap(*expected_, *consensus, extent) <= kConsensusNearPx ||
+           std::fabs(std::remainder(consensus->theta - expected_->theta, M_PI)) <= vpMath::rad(kConsensusTurnDeg)) &&
+          lineGap(*expected_, *consensus, extent) < lineGap(*expected_, result, extent)) {
         // The other edge's sites leave the line (ViSP drops them) and the fit.
         const LineDistance to_consensus(cam_, *consensus);
         size_t kept = 0;
@@ -524,6 +540,21 @@ class LinesTracker : public PrimitiveTracker {
     }
   }
 
+  /// A cylinder's limbs converge to its axis's vanishing point: the angle
+  /// between them changes slowly as the camera moves (not at all when it
+  /// turns about its optical axis). One limb taken by another edge turns on
+  /// its own: a hand-held variant's limb went 8.9° off in one frame, under
+  /// the innovation gate's 9.75°, while the other held, and was logged tracked.
+  void judgeConvergence(const ImageMeasurement &before) const {
+    if (count_ != 2 || before.lines.size() != 2) return;
+    auto between = [](const ImageMeasurement &m) { return std::remainder(m.lines[0].theta - m.lines[1].theta, M_PI); };
+    const double change = vpMath::deg(std::fabs(std::remainder(between(measurement_) - between(before), M_PI)));
+    if (change > kMaxConvergenceChangeDeg)
+      throw TrackingLost("cylinder: the angle between its limbs changed by " + std::to_string(change).substr(0, 4) +
+                         " deg in one frame (at most " + std::to_string(static_cast<int>(kMaxConvergenceChangeDeg)) +
+                         "): one limb is on another edge");
+  }
+
   /// One search of line k: its sites moved from where it was (`from`) to
   /// `target` when that is away, searched `range` wide, refined, fitted and
   /// judged (throws TrackingLost, or ViSP's exception).
@@ -532,7 +563,9 @@ class LinesTracker : public PrimitiveTracker {
     RangeFor search(me_, range, contrast);
     if (lineGap(from, *target, segment) > kReplacePx) moveSites(*lines_[k], from, *target);
     lines_[k]->track(I);
+    expected_ = *target;
     measureLine(I, k);
+    expected_.reset();
     judgeLine(k);
   }
 
@@ -659,6 +692,7 @@ class LinesTracker : public PrimitiveTracker {
   std::vector<double> blur_;          // the blur each line's template match found this frame (-1: none)
   std::vector<ImageLine> visp_lines_;  // ViSP's own lines this frame
   std::vector<ImageLine> previous_;
+  std::optional<ImageLine> expected_;  // where this search expected the line (measureLine)
   std::vector<vpMeSite *> sources_;
 };
 
