@@ -37,6 +37,10 @@ constexpr double kMaxConvergenceChangeDeg = 4.0;  // a cylinder's limbs' angle b
 // Sites split between two edges: the one kept lies this near the prediction,
 // or turned this little from it (fast motion shifts a line, not its angle).
 constexpr double kConsensusNearPx = 2.0, kConsensusTurnDeg = 1.0;
+// And it holds this fraction of the sites at least (the split cases: 38-70 %;
+// 6 of 35 sites of a hand-held line at --step 3, 75 px a frame, lay on its
+// parallel distractor).
+constexpr double kMinConsensusFraction = 1.0 / 3;
 // A fit is kept while its angle is known within kMaxAngleSigmaDeg (one standard
 // error), its sites' scatter taken as at least kMinScatterPx.
 constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2;
@@ -438,6 +442,7 @@ class LinesTracker : public PrimitiveTracker {
       const std::array<vpImagePoint, 2> extent{edges.front(), edges.back()};
       if (auto consensus = bestSupportedLine(edges, *expected_);
           consensus && support(*consensus, edges) > support(result, edges) &&
+          support(*consensus, edges) >= kMinConsensusFraction * edges.size() &&
           (lineGap(*expected_, *consensus, extent) <= kConsensusNearPx ||
            std::fabs(std::remainder(consensus->theta - expected_->theta, M_PI)) <= vpMath::rad(kConsensusTurnDeg)) &&
           lineGap(*expected_, *consensus, extent) < lineGap(*expected_, result, extent)) {
