@@ -4,7 +4,10 @@
 // searched once more with a wider range when that fails, refined to
 // sub-pixel, and judged on the fit: enough sites for the length of the line
 // that is in view, and a small residual. A line that leaves the view partly
-// keeps being tracked on what is left of it.
+// keeps being tracked on what is left of it. Sites split between two edges
+// keep the line most of them lie on where the search expected it; a fit from
+// a wide search that looks unlike the line is searched again narrow; a
+// cylinder's limbs must keep the angle between them from frame to frame.
 
 #include <algorithm>
 #include <cmath>
