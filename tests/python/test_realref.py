@@ -151,3 +151,34 @@ def test_cylinder_reference_needs_four_init_points(tmp_path):
                                                                    "radius": 0.04, "init": [[10, 10], [10, 100]]}]})
     with pytest.raises(R.ReferenceFitError, match="four init points"):
         R.make_reference(task, [(0, np.zeros((256, 365), np.uint8))], tmp_path / "ref.csv")
+
+
+def test_edge_reference_matches_the_exact_edge_between_two_surfaces(tmp_path):
+    """`reference --edge`: the edge followed as a limb is (no segmentation), its brighter side
+    read off the first frame; against the exact edge over three poses, a brighter bar coming in
+    70 px to the right in the last."""
+    line = tf._normalise_primitive({"type": "line", **EDGE}, 0)
+    poses = [(0, 0, 1, 0, 0, 0), (0.01, 0, 1, 0, 0, 0), (0.02, 0.005, 1.02, 0, 0, 0)]
+    frames = []
+    for k, pose in enumerate(poses):
+        props = [board(EDGE["point"], 0.6, grey=150)]
+        if k == 2:
+            props.append(board([0.2, 0, 0], 0.04, grey=240))
+        frames.append((k, render(props, pose=pose, frame=k)))
+    rho0, th0 = S.scene_features([line], se3.pose_to_matrix(poses[0]))
+    rows = R.make_reference(line_task(init_on_line(rho0, th0, (60, 200))), frames, tmp_path / "ref.csv", edge=True)
+    assert [r["frame"] for r in rows] == [0, 1, 2]
+    for r, pose in zip(rows, poses):
+        rho, th = F.align_line(*S.scene_features([line], se3.pose_to_matrix(pose)), r["rho"], r["theta"])
+        assert abs(r["rho"] - rho) * CAM.px < 0.15
+        assert abs(np.degrees(r["theta"] - th)) < 0.1
+
+
+def test_edge_reference_is_for_a_line_and_not_with_dark(tmp_path):
+    img = np.zeros((256, 365), np.uint8)
+    ellipse = tf.task_from_dict({"camera": CAM.as_dict(), "scene": [
+        {"type": "ellipse", "init": [[100, 100], [120, 90], [140, 100], [120, 110], [105, 108]]}]})
+    with pytest.raises(R.ReferenceFitError, match="--edge is for a line"):
+        R.make_reference(ellipse, [(0, img)], tmp_path / "ref.csv", edge=True)
+    with pytest.raises(R.ReferenceFitError, match="not with --dark"):
+        R.make_reference(line_task([[100, 60], [110, 200]]), [(0, img)], tmp_path / "ref.csv", edge=True, dark=True)
