@@ -43,6 +43,10 @@ constexpr double kRobustFloorPx = 1.0;        // no edge within this of the fit 
 // The semi-axis under which vpMeEllipse fails (its sites crowd): site by site.
 // 12 px left mbt-depth/castel's 13 x 12 px port to it, and it lost 9 of 30 frames.
 constexpr double kSmallEllipsePx = 16;
+// A fit from a search within the configured range, tried when the gate would
+// refuse a wide search's, is kept with this fraction of its contour's sites
+// and its edges this near it (narrowFitHolds).
+constexpr double kConfidentSiteFraction = 0.5, kConfidentResidualPx = 1.0;
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -117,6 +121,13 @@ double pixelDistance(const PixelEllipse &e, const vpImagePoint &p) {
   const double q = (e.n02 * du * du - 2 * e.n11 * du * dv + e.n20 * dv * dv) / det;  // (p − c)ᵀ Σ⁻¹ (p − c), 4 on it
   if (!(q > 0)) return INFINITY;
   return std::hypot(du, dv) * std::fabs(1 - 2 / std::sqrt(q));
+}
+
+/// Whether ellipse e lies within `reach_px` of `start` (its centre and each
+/// semi-axis): what a search that far around start's contour can have found.
+bool withinReach(const PixelEllipse &e, const PixelEllipse &start, double reach_px) {
+  return std::hypot(e.u - start.u, e.v - start.v) <= reach_px && std::fabs(e.a - start.a) <= reach_px &&
+         std::fabs(e.b - start.b) <= reach_px;
 }
 
 /// `count` points evenly spread in the parameter of the ellipse, with the unit
@@ -263,6 +274,22 @@ class EllipseTracker : public PrimitiveTracker {
       measure(I);
       if (shapeGap(*measurement_.ellipse, predicted) > first_gap) measurement_ = first;
     }
+    if (refusedAfterWideSearch(guide, *measurement_.ellipse)) {
+      const ImageMeasurement wide_measurement = measurement_;
+      const SearchResult wide{*measurement_.ellipse, ellipse_->numberOfSignal(), residual_};
+      ++restarts_;
+      bool holds = false;
+      try {
+        RangeFor range(me_, settings_.range);
+        startAt(I, predicted, "restart failed", settings_.range);
+        measure(I);
+        holds = narrowFitHolds(guide, predicted, {*measurement_.ellipse, ellipse_->numberOfSignal(), residual_}, wide,
+                               arc_.fraction * 360.0 / settings_.ellipse_sample_step);
+      } catch (const TrackingLost &) {
+      }
+      // Otherwise the wide fit is reported, and the gate refuses it.
+      if (!holds) measurement_ = wide_measurement, residual_ = wide.residual_px;
+    }
     judge(ellipse_->numberOfSignal(), arc_.fraction * 360.0 / settings_.ellipse_sample_step);
   }
 
@@ -375,6 +402,39 @@ class EllipseTracker : public PrimitiveTracker {
   /// 3 px outside (a sphere in the hand-held sequences).
   Polarity polarityFor(const ImageEllipse &e) const { return minorSemiAxisPx(e) < kSmallEllipsePx ? polarity_ : 0; }
 
+  /// Whether the gate would refuse e, found by a search wider than the
+  /// configured range: the motion filter, still unsure of the motion after a
+  /// start, asked for a search that reaches the next contour (the castle's
+  /// 12 px port at `--step 2` took its plate's edges, 40 px wide). The
+  /// configured range is then searched around the prediction again.
+  bool refusedAfterWideSearch(const TrackGuide &guide, const ImageEllipse &e) const {
+    return guide.accepts && guide.range > static_cast<unsigned>(settings_.range) && !guide.accepts({{}, e, {}});
+  }
+
+  struct SearchResult {
+    ImageEllipse ellipse;
+    size_t sites = 0;
+    double residual_px = 0;
+  };
+
+  /// Whether the fit of that search again (`narrow`, of about `expected`
+  /// sites) holds against the wide search's: it lies within the configured
+  /// range of the prediction, as a search that wide can have found; it holds
+  /// more of the contour than the wide fit, and at least
+  /// kConfidentSiteFraction of it; its edges lie closer to it, within
+  /// kConfidentResidualPx; and the gate takes it. (The port: 53 sites of 60,
+  /// 0.30 px, against 29 and 0.73 px. On a hand-held sphere cut by the border
+  /// whose motion turned, the gate refused the wide fit, 22 sites of 43 at
+  /// 1.95 px, and the search again found 25 at 1.87 px on the background,
+  /// 47 px off the sphere.)
+  bool narrowFitHolds(const TrackGuide &guide, const ImageEllipse &predicted, const SearchResult &narrow,
+                      const SearchResult &wide, double expected) const {
+    return narrow.sites > wide.sites && narrow.sites >= kConfidentSiteFraction * expected &&
+           narrow.residual_px < wide.residual_px && narrow.residual_px <= kConfidentResidualPx &&
+           withinReach(toPixels(cam_, narrow.ellipse), toPixels(cam_, predicted), settings_.range) &&
+           guide.accepts({{}, narrow.ellipse, {}});
+  }
+
   /// The smaller semi-axis of an ellipse, pixels (2 √λ_min of its n_ij).
   double minorSemiAxisPx(const ImageEllipse &e) const {
     const PixelEllipse p = toPixels(cam_, e);
@@ -413,13 +473,17 @@ class EllipseTracker : public PrimitiveTracker {
       keepNearer(searchAndFit(I, before, guide.range, guide.retry_range));
       if (offShape(fit)) keepNearer(searchAndFit(I, predicted, guide.retry_range, guide.retry_range));
     }
+    if (fit.fitted && refusedAfterWideSearch(guide, *fit.fitted)) {
+      ArcFit narrow = searchAndFit(I, predicted, settings_.range, settings_.range);
+      if (narrow.fitted && narrowFitHolds(guide, predicted, {*narrow.fitted, narrow.found.sites.size(), residualOf(narrow)},
+                                          {*fit.fitted, fit.found.sites.size(), residualOf(fit)},
+                                          arc_.fraction * narrow.samples))
+        ++restarts_, fit = std::move(narrow);
+    }
     if (!fit.fitted)
       throw TrackingLost("ellipse: no ellipse fits the " + std::to_string(fit.found.edges.size()) + " edges of the " +
                          std::to_string(static_cast<int>(100 * arc_.fraction)) + " % of its contour in view");
-    const PixelEllipse result = toPixels(cam_, *fit.fitted);
-    std::vector<double> distances;
-    for (const auto &e : fit.found.edges) distances.push_back(pixelDistance(result, e));
-    residual_ = median(distances);
+    residual_ = residualOf(fit);
     measurement_ = {{}, *fit.fitted, {}};
     arc_sites_ = std::move(fit.found.sites);
     short_arc_ = true;
@@ -432,6 +496,14 @@ class EllipseTracker : public PrimitiveTracker {
     std::optional<ImageEllipse> fitted;
     size_t samples = 0;
   };
+
+  /// The median distance of a fit's edges to it, pixels.
+  double residualOf(const ArcFit &fit) const {
+    const PixelEllipse result = toPixels(cam_, *fit.fitted);
+    std::vector<double> distances;
+    for (const auto &e : fit.found.edges) distances.push_back(pixelDistance(result, e));
+    return median(distances);
+  }
 
   /// The contour around `start` searched site by site `range` wide (`retry`
   /// wide when too few edges answer), the ellipse fitted to the edges,

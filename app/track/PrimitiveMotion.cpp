@@ -113,7 +113,17 @@ TrackGuide PrimitiveMotion::guide() const {
   const double wanted = std::ceil(kRangeSigmas * positionSigmaPx());
   g.range = static_cast<unsigned>(std::clamp<double>(wanted, settings_.range, settings_.max_range));
   g.retry_range = static_cast<unsigned>(settings_.max_range);
+  if (filter_.started()) g.accepts = [this](const ImageMeasurement &m) { return accepts(m); };
   return g;
+}
+
+bool PrimitiveMotion::accepts(const ImageMeasurement &m) const {
+  try {
+    gate(m, "");
+    return true;
+  } catch (const TrackingLost &) {
+    return false;
+  }
 }
 
 namespace {

@@ -33,7 +33,8 @@ class PrimitiveMotion {
 
   /// Starts from a measurement with an unknown motion (first initialisation).
   void restart(const ImageMeasurement &m);
-  /// Where and how wide to search in the next frame.
+  /// Where and how wide to search in the next frame, and the gate; the guide
+  /// refers to this object, which must outlive its use.
   TrackGuide guide() const;
   /// The measurement expected in the next frame (nothing before the first one).
   std::optional<ImageMeasurement> predicted() const;
@@ -41,6 +42,8 @@ class PrimitiveMotion {
   double positionSigmaPx() const;
   /// Throws TrackingLost when m is outside the gate around the prediction.
   void gate(const ImageMeasurement &m, const std::string &what) const;
+  /// Whether m passes the gate.
+  bool accepts(const ImageMeasurement &m) const;
   /// Takes this frame's measurement (aligned to the prediction); returns it aligned.
   ImageMeasurement update(const ImageMeasurement &m);
   /// A frame without a measurement.

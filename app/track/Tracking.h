@@ -5,6 +5,7 @@
 // normalised coordinates and report a loss as TrackingLost.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -58,6 +59,12 @@ struct TrackGuide {
   std::optional<ImageMeasurement> predicted;  ///< nothing: where it was in the last image
   unsigned range = 10;                        ///< moving-edge search range, pixels
   unsigned retry_range = 20;                  ///< a failed search is tried once more this wide
+  /// Whether the motion filter's gate takes a measurement for the tracked
+  /// primitive (none: no gate). A tracker whose search was wider than the
+  /// configured range may search again within it when the gate would refuse
+  /// what the wide search found: a wide first search after a start reaches
+  /// the next contour.
+  std::function<bool(const ImageMeasurement &)> accepts;
 };
 
 class PrimitiveTracker {
