@@ -160,22 +160,28 @@ class LinesTracker : public PrimitiveTracker {
       visible_px_[k] = vpImagePoint::distance(segment[0], segment[1]);
       // Where to search, in turn, until a fit holds: around the prediction;
       // around where the line was (the camera turned back: a constant-velocity
-      // prediction overshoots); around the prediction, as wide as allowed; the
-      // same with the contrast let change as much as a sudden change of motion
-      // blur changes it. The sites keep their contrast sign in all of them (an
-      // edge of the opposite contrast is not this one).
+      // prediction overshoots); around the prediction within the configured
+      // range, when the first search was wider (castel's roof at `--step 3`:
+      // both wide searches scattered the sites over the edge and the bricks
+      // above it, 9 px of median residual); around the prediction, as wide as
+      // allowed; the same with the contrast let change as much as a sudden
+      // change of motion blur changes it. The sites keep their contrast sign in
+      // all of them (an edge of the opposite contrast is not this one).
       struct Attempt {
         const ImageLine *target;
         unsigned range;
         Contrast contrast;
       };
-      const unsigned back_range = std::max(guide.range, static_cast<unsigned>(settings_.range) * 2);
-      const std::vector<Attempt> attempts =
+      const unsigned narrow = static_cast<unsigned>(settings_.range);
+      const unsigned back_range = std::max(guide.range, narrow * 2);
+      std::vector<Attempt> attempts =
           predicted_in_view ? std::vector<Attempt>{{&predicted, guide.range, Contrast::steady},
                                                    {&before.lines[k], back_range, Contrast::steady},
+                                                   {&predicted, narrow, Contrast::steady},
                                                    {&predicted, guide.retry_range, Contrast::steady},
                                                    {&predicted, guide.retry_range, Contrast::blur_changed}}
                             : std::vector<Attempt>{{&before.lines[k], back_range, Contrast::steady}};
+      if (predicted_in_view && guide.range <= narrow) attempts.erase(attempts.begin() + 2);  // the first was that
       const vpMeLine snapshot(*lines_[k]);
       std::string failure;
       bool held = false, first = true, held_first = false;
@@ -205,7 +211,6 @@ class LinesTracker : public PrimitiveTracker {
       // doubt, the search is made again over the configured range and the fit
       // that looks more like the line is kept (a wider search could find a
       // parallel bar that looks like it: none is tried).
-      const unsigned narrow = static_cast<unsigned>(settings_.range);
       if (held_first && predicted_in_view && guide.range > narrow) {
         const double wide_mismatch = mismatchToTemplate(I, k);
         if (wide_mismatch > kDoubtfulMismatch) {

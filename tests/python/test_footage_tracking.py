@@ -408,9 +408,7 @@ def line_shifts_px(log, cam, points):
     return np.array(shifts)
 
 
-# The roof at --step 3 is not here: its frame 27 is lost (the sites scatter over the ridge and
-# the bricks in the wide search; it is the sequence's last frame, so the run exits 3).
-CASTEL_STEPS = [("real_castel_roof", 1), ("real_castel_roof", 2),
+CASTEL_STEPS = [("real_castel_roof", 1), ("real_castel_roof", 2), ("real_castel_roof", 3),
                 ("real_castel_picture", 1), ("real_castel_picture", 2), ("real_castel_picture", 3)]
 
 
@@ -421,7 +419,10 @@ def test_real_castel_edges_followed_without_a_jump(primservo_exe, tmp_path, name
     none of them a jump there. The search as wide as the motion model's worst case took the
     roof's sites onto the bricks above it at --step 2, and the picture frame's onto the
     flowers' edge 40 px off at --step 3 (both logged tracked); sites split between two edges
-    lost frames of both at --step 1."""
+    lost frames of both at --step 1. At --step 3 the roof's frame 15 was lost: every search
+    (around the prediction and around where it was, 24 and 40 px wide) scattered its sites
+    over the roof's edge and the bricks (median residual 9 px); one within the configured
+    range around the prediction is now tried too."""
     task = REPO / "data" / "tasks" / f"{name}.yaml"
     run_dir = tmp_path / "run"
     proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(castel_images()), "--first", "0",
@@ -445,15 +446,17 @@ def ellipse_track(log, cam):
 
 
 @pytest.mark.issue8_tracker
-@pytest.mark.parametrize("step", [1, 3])
+@pytest.mark.parametrize("step", [1, 2, 3])
 def test_real_castel_port_from_automatic_detection(primservo_exe, tmp_path, step):
     """The tower's round port, 13 x 12 px, found by detection near a pixel of it: every frame
     tracked, its centre moving no more than the castle (under 7 px a frame at --step 3), its
     size that of the disc throughout. Tracked with vpMeEllipse (semi-axes from 12 px) it lost
     9 of its 30 frames ("The points do not belong to an ellipse!"); ellipses under 16 px are
-    now tracked site by site, as dots are. At --step 2 its first tracked frame is still lost
-    (the search, as wide as an unknown motion needs, takes the plate's edges; refused by the
-    gate, re-detected on the next frame)."""
+    now tracked site by site, as dots are. At --step 2 its first tracked frame was lost: the
+    search, as wide as an unknown motion needs (40 px), took the plate's edges, and the gate
+    refused that fit; the configured range around the prediction is now searched again then,
+    and its fit kept when it holds more of the contour, closer (EllipseTracker.cpp,
+    narrowFitHolds)."""
     task = REPO / "data" / "tasks" / "real_castel_port.yaml"
     run_dir = tmp_path / "run"
     proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(castel_images()), "--first", "0",
@@ -486,3 +489,24 @@ def test_edge_reference_follows_the_brighter_side():
     assert far[1] < -1000 and abs(far[0] - 50) < 1e-6
     far = realref.bright_side(255 - img, [[10, 50], [90, 50]])
     assert far[1] > 1000
+
+
+@pytest.mark.issue8_tracker
+def test_a_search_again_near_the_prediction_does_not_take_the_background(primservo_exe, tmp_path):
+    """Hand-held sphere variant 12 (compare-trackers' variants 9-16, made to judge changes):
+    at frame 32, the sphere cut by the border, its motion turned and the gate refused the
+    wide search's fit. The search again within the configured range around the prediction
+    (what saved the castle's port at --step 2) found 25 sites on the background, 47 px off
+    the sphere, and the gate, loose after a re-detection, let it through: a row on another
+    object. That fit is kept now only when it holds more of the contour than the wide one,
+    half of it at least, its edges within 1 px (EllipseTracker.cpp, narrowFitHolds)."""
+    from primservo_harness.compare import variant_spec
+    from primservo_harness.generate import generate
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(variant_spec("sphere", 12), sort_keys=False))
+    seq = Path(generate(spec, tmp_path / "seq")["out"])
+    res, _ = C.check(seq / "task.yaml", None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
+                     seq / "ground_truth.csv")
+    wrong = next(r for r in res if r.name == "tracked on the wrong object")
+    assert wrong.passed, wrong.measured
