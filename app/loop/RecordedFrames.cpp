@@ -180,10 +180,44 @@ bool RecordedFrames::next(vpImage<unsigned char> &I, LogRow &row) {
 
 void RecordedFrames::measure(const vpImage<unsigned char> &I, const LogRow &row) {
   const bool redetect = initialised_ && lost_frames_ > 0;
-  if (!initialised_ || redetect)
+  if (!initialised_ || redetect) {
     initialise(I, row.iteration, redetect);
-  else
+    return;
+  }
+  try {
     session_.track(I);
+    ++tracked_since_start_;
+  } catch (const TrackingLost &lost) {
+    if (tracked_since_start_ > 0 || !redetectInSameFrame(I, row.iteration, lost)) throw;
+  }
+}
+
+bool RecordedFrames::redetectInSameFrame(const vpImage<unsigned char> &I, int k, const TrackingLost &lost) {
+  // Lost in the first frame after a (re)start, the primitive is looked for
+  // again in that frame, near its prediction, as in the frames after a loss:
+  // the first search after a start knows nothing of the motion, and a dot of
+  // ViSP-images/mire-2 that moved 24 px in three frames was within it, but so
+  // were the edges of its square, and the gate refused the fit through both;
+  // detection found it. Later losses wait for the next frame: re-detected in
+  // their own frame, the hand-held line variants had 14 rows on another
+  // object. The loss stays on record (check's "tracking kept" fails).
+  messages_.note(frameAt(frame_, k) + "tracking lost (" + lost.what() + "); re-detecting in this frame");
+  const size_t detected_before = detected_.size();
+  lost_frames_ = 1;  // one frame since it was last seen
+  try {
+    initialise(I, k, /*redetect=*/true);
+  } catch (const TrackingLost &failed) {
+    messages_.note(frameAt(frame_, k) + failed.what());
+    lost_frames_ = 0;
+    seeds_.clear();
+    detected_.erase(detected_.begin() + static_cast<std::ptrdiff_t>(detected_before), detected_.end());
+    return false;
+  }
+  nlohmann::json loss = event(frame_, k);
+  loss["reason"] = lost.what();
+  loss["redetected_in_frame"] = true;
+  losses_.push_back(loss);
+  return true;
 }
 
 void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool redetect) {
@@ -227,6 +261,7 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
   }
   initialised_ = true;
   lost_frames_ = 0;
+  tracked_since_start_ = 0;
 }
 
 void RecordedFrames::annotate(const vpImage<unsigned char> &I, vpImage<vpRGBa> &annotated, const OverlayStatus &status,

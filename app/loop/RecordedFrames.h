@@ -2,7 +2,8 @@
 // run's frames: a recorded sequence read frame by frame (open loop: nothing
 // moves). The first frame starts the trackers, from the task's init points
 // or by detection; after a loss the next frames re-detect the primitive
-// where its motion says it is, within tracker.redetect_frames.
+// where its motion says it is, within tracker.redetect_frames (a loss in the
+// first frame after a start is re-detected in its own frame first).
 
 #include <optional>
 #include <vector>
@@ -36,6 +37,9 @@ class RecordedFrames : public FrameSource {
  private:
   /// Starts (or, after a loss, restarts) the trackers from init points or detection.
   void initialise(const vpImage<unsigned char> &I, int k, bool redetect);
+  /// After `lost` in this frame, the primitives detected again in it near
+  /// their prediction; false (nothing on record) when detection fails.
+  bool redetectInSameFrame(const vpImage<unsigned char> &I, int k, const TrackingLost &lost);
   /// The frame with what this frame's start drew and the overlay of the session.
   void annotate(const vpImage<unsigned char> &I, vpImage<vpRGBa> &annotated, const OverlayStatus &status,
                 bool tracked_primitives) const;
@@ -53,6 +57,7 @@ class RecordedFrames : public FrameSource {
   bool initialised_ = false;       ///< the trackers have started once (else this frame starts them)
   int lost_frames_ = 0;            ///< frames since the loss, without re-detection (0: tracking)
   bool first_loss_ = false;        ///< this row's loss is the first of its run of lost frames
+  int tracked_since_start_ = 0;    ///< frames tracked since the last (re)initialisation
   std::vector<TrackerSeed> seeds_;  ///< of this frame's detection or initialisation, for drawing
   std::vector<std::optional<ImageMeasurement>> predictions_;  ///< where this frame's primitives were expected
   nlohmann::json detected_ = nlohmann::json::array(), losses_ = nlohmann::json::array();

@@ -135,10 +135,8 @@ def test_real_sequences_are_tracked_with_default_settings(primservo_exe, tmp_pat
 
 
 # Every third frame: three times the image motion of the recording (read from the references:
-# ellipse-1's centre up to 48 px a frame, the line's ρ 45 px, mire-2's circle 21 px). The mire-2 dot is not here: its
-# first frames are motion-blurred, and three frames on, with no rate learnt yet, its small
-# contour's search takes in edges on both sides of the moved dot (a fit 7 times its size,
-# refused by the gate; re-detected on the next frame).
+# ellipse-1's centre up to 48 px a frame, the line's ρ 45 px, mire-2's circle 21 px). The mire-2
+# dot is below (test_real_dot_lost_after_its_start_is_redetected_in_that_frame).
 EVERY_THIRD = ("line", "ellipse", "circle", "square_edge", "cube_dot", "cylinder")
 
 
@@ -153,6 +151,34 @@ def test_real_sequences_every_third_frame(primservo_exe, tmp_path, kind):
     res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind), reference,
                            tol={**TOL, **TOL_REAL_WORST.get(kind, {})}, extra=["--step", "3"])
     assert_every_frame_tracked(res, run_dir, len(range(0, frames, 3)))
+    assert_median_accuracy(run_dir, reference)
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("kind,step", [("dot", 3), ("dot", 4), ("circle", 4)])
+def test_real_dot_lost_after_its_start_is_redetected_in_that_frame(primservo_exe, tmp_path, kind, step):
+    """mire-2 read every 3rd or 4th frame: the dot moves 24 px between the first two frames
+    read, and the first search after a start, knowing nothing of the motion, took in the edges
+    of its square on both sides of it (a fit refused by the gate; at --step 4 the circle's
+    points did not belong to an ellipse). That frame was lost and re-detected on the next. A
+    loss in the first frame after a (re)start is now re-detected in its own frame: every row
+    tracked and within the reference's tolerance, the loss on record (tracking kept fails)."""
+    task_name, sub, frames = REAL[kind]
+    need_visp_images(sub)
+    task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
+    reference = REPO / "data" / "reference" / f"{task_name}.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images(kind), reference,
+                           tol={**TOL, **TOL_REAL_WORST.get(kind, {})}, extra=["--step", str(step)])
+    log = L.read_run(run_dir)
+    first_frames = C.frame_numbers(log)[:2].tolist()
+    assert len(log) == len(range(0, frames, step)) and np.all(log.col("tracked") == 1), C.format_table(res)
+    losses = log.summary["losses"]
+    assert [(x["frame"], x["iteration"], x.get("redetected_in_frame")) for x in losses] == \
+        [(first_frames[1], 1, True)], losses
+    assert [(x["frame"], x["iteration"]) for x in log.summary["reinitialised_frames"]] == [(first_frames[1], 1)]
+    table = C.format_table(res)
+    assert all(r.passed for r in res if r.name != "tracking kept"), table
+    assert not next(r for r in res if r.name == "tracking kept").passed, table
     assert_median_accuracy(run_dir, reference)
 
 
