@@ -8,6 +8,7 @@
 // keep the line most of them lie on where the search expected it; a fit from
 // a wide search that looks unlike the line is searched again narrow; a
 // cylinder's limbs must keep the angle between them from frame to frame.
+// The geometry of lines against pixels is in PixelLines.h.
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,7 @@
 #include "ImageGeometry.h"
 #include "LimbPair.h"
 #include "LineProfiles.h"
+#include "PixelLines.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
 #include "visp_ext/LineConvention.h"
@@ -67,33 +69,6 @@ constexpr double kMaxMismatch = 0.35, kMaxGainRatio = 2.5;
 // the template's by kDoubtfulGainRatio (its frames on the line: 0.05-0.2, gain
 // 0.9-1.3; castel's roof edge on the bricks above it: 0.25, gain 1.7).
 constexpr double kDoubtfulMismatch = 0.2, kDoubtfulGainRatio = 1.5;
-
-vpImagePoint linePoint(const vpCameraParameters &cam, const ImageLine &l, double t) {
-  // Point of x cos θ + y sin θ = ρ at abscissa t along the line.
-  const double x = l.rho * std::cos(l.theta) - t * std::sin(l.theta), y = l.rho * std::sin(l.theta) + t * std::cos(l.theta);
-  vpImagePoint ip;
-  vpMeterPixelConversion::convertPoint(cam, x, y, ip);
-  return ip;
-}
-
-/// Distance in pixels from a pixel to the line (normalised ρ, θ), its
-/// trigonometry done once for all the pixels.
-class LineDistance {
- public:
-  LineDistance(const vpCameraParameters &cam, const ImageLine &l)
-      : c_(std::cos(l.theta) / cam.get_px()), s_(std::sin(l.theta) / cam.get_py()), norm_(std::hypot(c_, s_)),
-        u0_(cam.get_u0()), v0_(cam.get_v0()), rho_(l.rho) {}
-  double operator()(const vpImagePoint &p) const {
-    return std::fabs(c_ * (p.get_u() - u0_) + s_ * (p.get_v() - v0_) - rho_) / norm_;
-  }
-
- private:
-  double c_, s_, norm_, u0_, v0_, rho_;
-};
-
-double pixelDistance(const vpCameraParameters &cam, const ImageLine &l, const vpImagePoint &p) {
-  return LineDistance(cam, l)(p);
-}
 
 class LinesTracker : public PrimitiveTracker {
  public:
@@ -257,7 +232,7 @@ class LinesTracker : public PrimitiveTracker {
     if (candidate.lines.size() != count_) return std::nullopt;
     bool judged = false;
     for (const auto &segment : candidate.lines) {
-      const ImageLine line = lineThrough(segment[0], segment[1]);
+      const ImageLine line = lineThrough(cam_, segment[0], segment[1]);
       std::vector<vpImagePoint> sites;
       const double length = vpImagePoint::distance(segment[0], segment[1]);
       const int count = std::max(2, static_cast<int>(length / settings_.sample_step));
@@ -426,7 +401,7 @@ class LinesTracker : public PrimitiveTracker {
     // The refit tilted off ViSP's line by edges on something else (an end,
     // texture) that its outlier pass kept: the line more edges lie on wins,
     // refitted on them.
-    if (fitted && support(tracked, edges) > support(*fitted, edges)) {
+    if (fitted && support(cam_, tracked, edges, kSupportPx) > support(cam_, *fitted, edges, kSupportPx)) {
       consensus_.clear();
       const LineDistance to_tracked(cam_, tracked);
       for (const auto &p : edges)
@@ -446,14 +421,14 @@ class LinesTracker : public PrimitiveTracker {
     // between a fast line and a distractor, also put a line through many of
     // them, turned 2.6-9.5° from the prediction: taken, such lines put
     // hand-held limbs 4-5° off and on the distractor (fresh variants 9-16).
-    if (fitted && expected_ && medianDistance(result, edges) > kSupportPx) {
+    if (fitted && expected_ && medianDistance(cam_, result, edges, sorted_) > kSupportPx) {
       const std::array<vpImagePoint, 2> extent{edges.front(), edges.back()};
-      if (auto consensus = bestSupportedLine(edges, *expected_);
-          consensus && support(*consensus, edges) > support(result, edges) &&
-          support(*consensus, edges) >= kMinConsensusFraction * edges.size() &&
-          (lineGap(*expected_, *consensus, extent) <= kConsensusNearPx ||
+      if (auto consensus = bestSupportedLine(cam_, edges, *expected_, kSupportPx, 2.0 * settings_.sample_step, kMinSites);
+          consensus && support(cam_, *consensus, edges, kSupportPx) > support(cam_, result, edges, kSupportPx) &&
+          support(cam_, *consensus, edges, kSupportPx) >= kMinConsensusFraction * edges.size() &&
+          (lineGap(cam_, *expected_, *consensus, extent) <= kConsensusNearPx ||
            std::fabs(std::remainder(consensus->theta - expected_->theta, M_PI)) <= vpMath::rad(kConsensusTurnDeg)) &&
-          lineGap(*expected_, *consensus, extent) < lineGap(*expected_, result, extent)) {
+          lineGap(cam_, *expected_, *consensus, extent) < lineGap(cam_, *expected_, result, extent)) {
         // The other edge's sites leave the line (ViSP drops them) and the fit.
         const LineDistance to_consensus(cam_, *consensus);
         size_t kept = 0;
@@ -529,7 +504,7 @@ class LinesTracker : public PrimitiveTracker {
   void followMeasurement(size_t k) {
     vpImagePoint a, b;
     lines_[k]->getExtremities(a, b);
-    if (lineGap(visp_lines_[k], measurement_.lines[k], {a, b}) > kFollowPx)
+    if (lineGap(cam_, visp_lines_[k], measurement_.lines[k], {a, b}) > kFollowPx)
       moveSites(*lines_[k], visp_lines_[k], measurement_.lines[k]);
   }
 
@@ -543,8 +518,8 @@ class LinesTracker : public PrimitiveTracker {
     lines_[k]->getExtremities(a, b);
     if (templates_[k]) {
       if (blur_[k] >= kBlurredPx) return;
-      if (previous_.size() == count_ && lineGap(previous_[k], line, {a, b}) >= kSharpMotionPx) return;
-      if (frames_since_learnt_[k] < kRelearnFrames && lineGap(learnt_at_[k], line, {a, b}) < kRelearnShiftPx) return;
+      if (previous_.size() == count_ && lineGap(cam_, previous_[k], line, {a, b}) >= kSharpMotionPx) return;
+      if (frames_since_learnt_[k] < kRelearnFrames && lineGap(cam_, learnt_at_[k], line, {a, b}) < kRelearnShiftPx) return;
     }
     if (auto learnt = learnEdgeTemplate(I, cam_, line, inliers_)) {
       templates_[k] = std::move(learnt);
@@ -574,7 +549,7 @@ class LinesTracker : public PrimitiveTracker {
   void searchLine(const vpImage<unsigned char> &I, size_t k, const ImageLine &from, const ImageLine *target,
                   unsigned range, Contrast contrast, const std::array<vpImagePoint, 2> &segment) {
     RangeFor search(me_, range, contrast);
-    if (lineGap(from, *target, segment) > kReplacePx) moveSites(*lines_[k], from, *target);
+    if (lineGap(cam_, from, *target, segment) > kReplacePx) moveSites(*lines_[k], from, *target);
     lines_[k]->track(I);
     expected_ = *target;
     measureLine(I, k);
@@ -600,47 +575,6 @@ class LinesTracker : public PrimitiveTracker {
     blur_[k] = a.blur;
     line_inliers_[k] = a.inliers;
     inliers_ = a.inliers;
-  }
-
-  /// The median distance (pixels) from `points` to `line`.
-  double medianDistance(const ImageLine &line, const std::vector<vpImagePoint> &points) {
-    const LineDistance to(cam_, line);
-    sorted_.clear();
-    for (const auto &p : points) sorted_.push_back(to(p));
-    return medianInPlace(sorted_);
-  }
-
-  /// The line through two of `points` that most of them lie on (within
-  /// kSupportPx); of those alike, the nearest to `near` at the points' ends.
-  /// Every pair when there are few points, pairs at a stride when many (the
-  /// cost stays under about 2000 pairs).
-  std::optional<ImageLine> bestSupportedLine(const std::vector<vpImagePoint> &points, const ImageLine &near) const {
-    const size_t n = points.size();
-    if (n < kMinSites) return std::nullopt;
-    const size_t stride = std::max<size_t>(1, n * n / 4000);
-    std::optional<ImageLine> best;
-    size_t best_support = 0;
-    double best_gap = INFINITY;
-    const std::array<vpImagePoint, 2> ends{points.front(), points.back()};
-    for (size_t i = 0; i < n; i += stride)
-      for (size_t j = i + 1; j < n; j += stride) {
-        if (vpImagePoint::distance(points[i], points[j]) < 2 * settings_.sample_step) continue;
-        const ImageLine candidate = lineThrough(points[i], points[j]);
-        const size_t supported = support(candidate, points);
-        const double gap = lineGap(near, candidate, ends);
-        if (supported > best_support || (supported == best_support && gap < best_gap)) {
-          best = candidate;
-          best_support = supported;
-          best_gap = gap;
-        }
-      }
-    return best;
-  }
-
-  /// How many of `points` lie within kSupportPx of `line`.
-  size_t support(const ImageLine &line, const std::vector<vpImagePoint> &points) const {
-    const LineDistance to(cam_, line);
-    return static_cast<size_t>(std::count_if(points.begin(), points.end(), [&](const vpImagePoint &p) { return to(p) <= kSupportPx; }));
   }
 
   /// How unlike its template line k as measured now looks across its width
@@ -670,23 +604,6 @@ class LinesTracker : public PrimitiveTracker {
     return fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio && fit->mismatch <= kMaxMismatch;
   }
 
-  /// The line through two pixels (normalised).
-  ImageLine lineThrough(const vpImagePoint &a, const vpImagePoint &b) const {
-    double xa = 0, ya = 0, xb = 0, yb = 0;
-    vpPixelMeterConversion::convertPoint(cam_, a, xa, ya);
-    vpPixelMeterConversion::convertPoint(cam_, b, xb, yb);
-    ImageLine l;
-    l.theta = std::atan2(xb - xa, -(yb - ya));  // the normal (−dy, dx)
-    l.rho = xa * std::cos(l.theta) + ya * std::sin(l.theta);
-    return l;
-  }
-
-  /// Largest distance (pixels) between two lines over the segment in view.
-  double lineGap(const ImageLine &from, const ImageLine &to, const std::array<vpImagePoint, 2> &segment) const {
-    const auto ends = projectOnLine(cam_, to, segment[0], segment[1]);
-    return std::max(pixelDistance(cam_, from, ends[0]), pixelDistance(cam_, from, ends[1]));
-  }
-
   size_t count_;
   TrackerSpec settings_;
   vpCameraParameters cam_;
@@ -710,21 +627,6 @@ class LinesTracker : public PrimitiveTracker {
 };
 
 }  // namespace
-
-std::array<vpImagePoint, 2> projectOnLine(const vpCameraParameters &cam, const ImageLine &line, const vpImagePoint &a,
-                                          const vpImagePoint &b) {
-  // The line in pixels: c u + s v = d with (c, s) = (cos θ / px, sin θ / py).
-  const double c = std::cos(line.theta) / cam.get_px(), s = std::sin(line.theta) / cam.get_py();
-  const double d = line.rho + c * cam.get_u0() + s * cam.get_v0();
-  const double n2 = c * c + s * s;
-  std::array<vpImagePoint, 2> out;
-  const vpImagePoint *ends[2] = {&a, &b};
-  for (int i = 0; i < 2; ++i) {
-    const double f = (c * ends[i]->get_u() + s * ends[i]->get_v() - d) / n2;
-    out[i].set_uv(ends[i]->get_u() - f * c, ends[i]->get_v() - f * s);
-  }
-  return out;
-}
 
 std::unique_ptr<PrimitiveTracker> makeLinesTracker(size_t count, const TrackerSpec &settings,
                                                    const vpCameraParameters &cam) {
