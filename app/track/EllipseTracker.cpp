@@ -47,6 +47,12 @@ constexpr double kSmallEllipsePx = 16;
 // refuse a wide search's, is kept with this fraction of its contour's sites
 // and its edges this near it (narrowFitHolds).
 constexpr double kConfidentSiteFraction = 0.5, kConfidentResidualPx = 1.0;
+// fitWithoutOneArc: the contour in kArcSectors sectors; an edge within
+// kArcSupportPx of a fit supports it; a fit without an arc is taken when it
+// holds kArcGainSites and kArcGainFraction of the edges more than the fit
+// through all.
+constexpr int kArcSectors = 8;
+constexpr double kArcSupportPx = 1.0, kArcGainSites = 3, kArcGainFraction = 0.05;
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -545,17 +551,65 @@ class EllipseTracker : public PrimitiveTracker {
                          " px)");
   }
 
+  /// How many of `edges` lie within kArcSupportPx of e.
+  size_t arcSupport(const ImageEllipse &e, const std::vector<vpImagePoint> &edges) const {
+    const PixelEllipse p = toPixels(cam_, e);
+    return static_cast<size_t>(std::count_if(edges.begin(), edges.end(),
+                                             [&](const vpImagePoint &q) { return pixelDistance(p, q) <= kArcSupportPx; }));
+  }
+
+  /// An occluder or a neighbouring contour spoils one arc of a contour, and
+  /// the fit through all the edges is pulled towards it. The contour is cut
+  /// into kArcSectors sectors round the fit's centre; the ellipse fitted
+  /// without one sector, or two or three side by side, that most of all the edges lie
+  /// on is returned when it holds clearly more of them than the fit through
+  /// all (kArcGainSites and kArcGainFraction), nothing otherwise.
+  std::optional<ImageEllipse> fitWithoutOneArc(const std::vector<vpImagePoint> &edges, const ImageEllipse &all) const {
+    if (edges.size() < 4 * kMinSites) return std::nullopt;
+    const PixelEllipse centre = toPixels(cam_, all);
+    std::vector<int> sector(edges.size());
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const double angle = std::atan2(edges[i].get_v() - centre.v, edges[i].get_u() - centre.u);
+      sector[i] = std::min(kArcSectors - 1, static_cast<int>((angle + M_PI) / (2 * M_PI) * kArcSectors));
+    }
+    const size_t base = arcSupport(all, edges);
+    std::optional<ImageEllipse> best;
+    size_t best_support = base;
+    std::vector<vpImagePoint> kept;
+    for (int width = 1; width <= 3; ++width)
+      for (int s = 0; s < kArcSectors; ++s) {
+        kept.clear();
+        for (size_t i = 0; i < edges.size(); ++i) {
+          const int offset = (sector[i] - s + kArcSectors) % kArcSectors;
+          if (offset >= width) kept.push_back(edges[i]);
+        }
+        if (kept.size() < 3 * kMinSites) continue;
+        const auto fit = fitEllipse(kept, cam_, EllipseSolver::normal_equations);
+        if (!fit) continue;
+        const size_t supported = arcSupport(*fit, edges);
+        if (supported > best_support) best = fit, best_support = supported;
+      }
+    const double needed = std::max<double>(kArcGainSites, kArcGainFraction * edges.size());
+    if (!best || best_support < base + needed) return std::nullopt;
+    return best;
+  }
+
   /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
   /// again. Returns whether ViSP's own ellipse strays from the refined one.
-  /// The ellipse through a whole contour's edges, those beyond 3 robust
-  /// sigmas (and kRobustFloorPx) of the fit dropped and the fit made again
-  /// until the kept set stays (at most kRobustPasses). An occluder across a
-  /// drawn ellipse puts its own straight edge among the sites (mire-2's disc
-  /// under a dark bar sliding over a fifth of it: 2.4 px off, frame by frame,
-  /// while tracked). Not for a sphere, whose faint shaded limb scatters its
-  /// sites: dropping them cost the hand-held sphere 0.3 px on its worst frame.
+  /// The ellipse through a whole contour's edges (or through all but one arc
+  /// of them: fitWithoutOneArc), those beyond 3 robust sigmas (and
+  /// kRobustFloorPx) of the fit dropped and the fit made again until the kept
+  /// set stays (at most kRobustPasses). An occluder across a drawn ellipse
+  /// puts its own straight edge among the sites (mire-2's disc under a dark
+  /// bar sliding over a fifth of it: 2.4 px off, frame by frame, while
+  /// tracked; over a quarter, 14 px with the robust passes alone, whose first
+  /// fit the bar pulled). Not for a sphere, whose faint shaded limb scatters
+  /// its sites: dropping them cost the hand-held sphere 0.3 px on its worst frame.
   std::optional<ImageEllipse> robustWholeFit(std::vector<vpImagePoint> &edges) const {
     auto fitted = fitEllipse(edges, cam_, EllipseSolver::normal_equations);
+    if (fitted) {
+      if (auto without = fitWithoutOneArc(edges, *fitted)) fitted = without;
+    }
     for (int pass = 0; pass < kRobustPasses && fitted; ++pass) {
       const PixelEllipse e = toPixels(cam_, *fitted);
       std::vector<double> gaps;

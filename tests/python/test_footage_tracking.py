@@ -260,11 +260,16 @@ def test_real_disc_with_a_notch_is_detected_where_the_disc_is(primservo_exe, tmp
 
 
 @pytest.mark.issue8_tracker
-def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path):
+@pytest.mark.parametrize("cover", [0.14, 0.25])
+def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path, cover):
     """mire-2's disc (frames 1-60) with a dark bar painted sliding in from its right side over its
-    last 40 frames, up to 14 % of its width: its edge is among the disc's sites. The centre stays
-    within 0.5 px of the reference on every frame (it drifted 1-2 px, frame by frame, with the
-    bar's sites in the fit); the edges off the fit are dropped before the fit is made again."""
+    last 40 frames, up to 14 % or 25 % of its width: its edge is among the disc's sites. The
+    centre stays within 0.5 px of the reference on every frame. With the bar's sites in the fit
+    it drifted 1-2 px at 14 %; with the edges off the fit dropped and the fit made again, 4.7 px
+    at 20 % and 14 px at 25 % (4 frames lost): the fit through all the edges, pulled by the
+    bar, kept the bar's edges within its robust bound. The contour is now also fitted without
+    each arc of up to three eighths of it, and the fit most edges lie on taken
+    (EllipseTracker.cpp, fitWithoutOneArc)."""
     import cv2
     need_visp_images("mire-2")
     reference = L.read_log_csv(REPO / "data" / "reference" / "real_circle.csv")
@@ -276,7 +281,7 @@ def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path):
         if f > 20:
             j = row[f]
             u, v, b = reference["u"][j], reference["v"][j], reference["b"][j]
-            left = int(round(u + b * (1.0 - 0.28 * (f - 20) / 40)))  # covers up to 14 % of the width
+            left = int(round(u + b * (1.0 - 2 * cover * (f - 20) / 40)))  # covers up to `cover` of the width
             cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), 40, -1)
         cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
     task = REPO / "data" / "tasks" / "real_circle.yaml"
