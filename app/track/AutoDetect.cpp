@@ -19,6 +19,10 @@ namespace primservo {
 namespace {
 
 constexpr double kCannyLow = 40, kCannyHigh = 120;  // on the Gaussian-smoothed image, L2 gradient
+// For a line the near pixels point at when nothing is found at the default
+// thresholds: mbt/cube's sheet of paper on the table, an 11-grey step whose
+// gradient is under kCannyHigh, is tracked from init points on all 218 frames.
+constexpr double kFaintCannyLow = 10, kFaintCannyHigh = 30;
 constexpr double kLimbAngle = kMaxLimbAngleDeg * M_PI / 180;  // limbs converge under perspective
 constexpr double kMinLimbGap = 4.0;                 // pixels between the two limbs
 constexpr double kMinLimbFacing = 0.5;              // of the shorter limb beside the other
@@ -161,7 +165,33 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
   return kindOf(primitive).detect(*this, hint, description, record);
 }
 
+void Detector::addFaintLines() {
+  if (faint_lines_added_) return;
+  faint_lines_added_ = true;
+  cv::Mat grey, smooth, edges;
+  vpImageConvert::convert(image_, grey);
+  cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.2);
+  cv::Canny(smooth, edges, kFaintCannyLow, kFaintCannyHigh, 3, true);
+  for (const auto &line : findLines(edges, width_, height_)) {
+    lines_.push_back(line);
+    line_taken_.push_back(false);
+  }
+}
+
 TrackerSeed Detector::findLine(const DetectionHint &hint, std::string &description, nlohmann::json &record) {
+  try {
+    return findLineOnce(hint, description, record);
+  } catch (const DetectionFailed &) {
+    // Only where a person pointed at the line, and only when no edge there
+    // is strong enough: at the faint thresholds texture makes edges too.
+    if (hint.near.empty() || hint.predicted || faint_lines_added_) throw;
+    addFaintLines();
+    record["faint"] = true;
+    return findLineOnce(hint, description, record);
+  }
+}
+
+TrackerSeed Detector::findLineOnce(const DetectionHint &hint, std::string &description, nlohmann::json &record) {
   {
     std::optional<DetectedLine> predicted;
     if (hint.predicted && hint.predicted->lines.size() == 1) predicted = pixelLine(hint.cam, hint.predicted->lines[0]);

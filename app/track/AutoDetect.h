@@ -98,6 +98,8 @@ class Detector {
   /// one): the longest straight edge, the two limbs of a cylinder, a
   /// square's outline, an ellipse. Each throws DetectionFailed.
   TrackerSeed findLine(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+  /// findLine on the lines found so far (the faint ones, once added, among them).
+  TrackerSeed findLineOnce(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findLimbs(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findQuadrilateral(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findEllipse(const DetectionHint &hint, std::string &description, nlohmann::json &record);
@@ -107,6 +109,11 @@ class Detector {
 
  private:
   std::array<vpImagePoint, 2> seedSegment(const DetectedLine &line) const;
+  /// The frame's straight edges again with Canny's thresholds lowered
+  /// (kFaintCanny*), added once to lines_ after the strong ones: a line the
+  /// task's near pixels point at may be fainter than the detector's default
+  /// finds (a white sheet on a white table).
+  void addFaintLines();
   /// After a loss, a cylinder seen by one limb only: that limb and the other
   /// where the expected limbs' width puts it, if the lost cylinder's look
   /// accepts both.
@@ -120,6 +127,7 @@ class Detector {
   std::vector<DetectedEllipse> ellipses_;  ///< by decreasing quality
   std::vector<std::array<vpImagePoint, 4>> quadrilaterals_;  ///< convex four-corner contours, largest first
   std::vector<bool> line_taken_, ellipse_taken_, quadrilateral_taken_;
+  bool faint_lines_added_ = false;
 };
 
 }  // namespace primservo

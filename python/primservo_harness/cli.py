@@ -35,7 +35,8 @@ def _check(a):
 def _reference(a):
     from .realref import make_reference, read_frames
     from .taskfile import load_task
-    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out, dark=a.dark, edge=a.edge)
+    rows = make_reference(load_task(a.task), read_frames(a.images, a.first, a.last), a.out, dark=a.dark, edge=a.edge,
+                          faint=a.faint)
     print(f"{a.out}: {len(rows)} frames ({rows[0]['frame']}-{rows[-1]['frame']})")
     return 0
 
@@ -144,6 +145,9 @@ def build_parser():
     r.add_argument("--edge", action="store_true",
                    help="the line is an edge between two surfaces, with no object to segment: followed as a "
                         "cylinder's limb is (Canny edges of its polarity near the previous frame's line)")
+    r.add_argument("--faint", action="store_true",
+                   help="with --edge: a faint edge (a step of about ten grey levels), its edge pixels found with "
+                        "Canny's thresholds lowered")
     r.set_defaults(func=_reference)
 
     m = sub.add_parser("compare-trackers", help="primservo run (defaults) against bare ViSP moving edges on fast footage")

@@ -50,6 +50,8 @@ LOCAL_PX = 20       # px: and its threshold is Otsu's of the pixels this near th
 MAX_TURN_DEG = 5    # degrees: a cylinder's limb turns less than this from frame to frame
 MAX_GRADIENT_TURN_DEG = 30  # degrees: a limb's edge pixel has its gradient this near the limb's normal
 CANNY_LOW, CANNY_HIGH = 20, 60  # a limb's edges (grey levels per pixel of the smoothed frame)
+MIN_STEP = 20  # grey levels between a profile's two sides for a sub-pixel edge point
+FAINT_CANNY, FAINT_MIN_STEP = (8, 24), 6  # ``faint``: an edge of about ten grey levels (a white sheet on a white table)
 EDGE_SIDE_PX = 5     # px: an edge's two sides are compared this far off it in the first frame
 EDGE_SIDE_FAR_PX = 1e4  # px: and its bright side is marked by a point this far off it
 MIN_ELLIPSE_POINTS = 12  # contour points an ellipse is fitted to, at least (a dot 6 px across has 16)
@@ -92,11 +94,11 @@ def contour_points(mask):
     return pts[keep]
 
 
-def refine_along_normals(img, pts, normals):
+def refine_along_normals(img, pts, normals, min_step=MIN_STEP):
     """Sub-pixel edge points: along each unit normal (pointing from the bright side to the
     dark side), the place where the bilinear grey profile crosses the mean of its two ends'
     levels (the median of the first and last three samples). Points whose profile has no
-    single crossing are dropped."""
+    single crossing, or whose two ends differ by less than ``min_step``, are dropped."""
     f = img.astype(np.float32)
     t = np.arange(-PROFILE_HALF, PROFILE_HALF + 1, dtype=np.float32)
     su = (pts[:, 0:1] + t[None] * normals[:, 0:1]).astype(np.float32)
@@ -106,7 +108,7 @@ def refine_along_normals(img, pts, normals):
     mid = 0.5 * (hi + lo)
     out = []
     for i in range(len(pts)):
-        if hi[i] - lo[i] < 20:
+        if hi[i] - lo[i] < min_step:
             continue
         below = prof[i] < mid[i]
         j = np.nonzero(below[1:] & ~below[:-1])[0]
@@ -250,13 +252,13 @@ def _band(shape, ends, half_width):
     return m.astype(bool)
 
 
-def limb_edge_points(img, near, inward, dark):
+def limb_edge_points(img, near, inward, dark, canny=(CANNY_LOW, CANNY_HIGH)):
     """Edge pixels of a cylinder's limb near the previous frame's line ``near`` = (point,
     unit direction, (lo, hi)): Canny's edges within ``NEAR_PX`` of it whose gradient is
     within ``MAX_GRADIENT_TURN_DEG`` of its normal, pointing out of a dark object (``dark``)
     or into a bright one (``inward``: the unit normal towards the cylinder's inside)."""
     smooth = cv2.GaussianBlur(img, (0, 0), 1.0)
-    edges = cv2.Canny(smooth, CANNY_LOW, CANNY_HIGH, L2gradient=True)
+    edges = cv2.Canny(smooth, canny[0], canny[1], L2gradient=True)
     gu = cv2.Sobel(smooth.astype(np.float32), cv2.CV_32F, 1, 0, ksize=3)
     gv = cv2.Sobel(smooth.astype(np.float32), cv2.CV_32F, 0, 1, ksize=3)
     p0, d0, (lo, hi) = near
@@ -270,7 +272,7 @@ def limb_edge_points(img, near, inward, dark):
     return pts[keep]
 
 
-def follow_limb(frames, init, inside, cam, dark):
+def follow_limb(frames, init, inside, cam, dark, canny=(CANNY_LOW, CANNY_HIGH), min_step=MIN_STEP):
     """[(ρ, θ, visible px, a point on it)] of a cylinder's limb over ``frames``, from its ``init`` segment
     in the first frame (``inside``: a pixel inside the cylinder's image): Canny's edge pixels
     along the previous frame's line with the limb's polarity (:func:`limb_edge_points`),
@@ -288,13 +290,13 @@ def follow_limb(frames, init, inside, cam, dark):
         inward = np.array([-d0[1], d0[0]])
         if (np.asarray(inside, float) - p0) @ inward < 0:
             inward = -inward
-        pts = limb_edge_points(img, near, inward, dark)
+        pts = limb_edge_points(img, near, inward, dark, canny)
         try:
             if len(pts) < 10:
                 raise ReferenceFitError("no edge of the limb's polarity near the previous line")
             pts = straight_run(pts, direction=d0)
             normal = inward if dark else -inward  # refine_along_normals: from the bright side to the dark one
-            refined = refine_along_normals(img, pts, np.repeat(normal[None], len(pts), 0))
+            refined = refine_along_normals(img, pts, np.repeat(normal[None], len(pts), 0), min_step)
             if len(refined) < 10:
                 raise ReferenceFitError("too few sub-pixel edge points on the limb")
         except ReferenceFitError as e:
@@ -345,13 +347,15 @@ def bright_side(img, init, offset=EDGE_SIDE_PX):
     return (a + b) / 2 + sign * EDGE_SIDE_FAR_PX * n
 
 
-def _edge_line_rows(prim, frames, cam):
+def _edge_line_rows(prim, frames, cam, faint=False):
     """A line that is an edge between two surfaces, followed as a limb (:func:`follow_limb`)
-    with its brighter side towards the limb's inside."""
+    with its brighter side towards the limb's inside; ``faint``: Canny's thresholds
+    ``FAINT_CANNY`` and profiles of ``FAINT_MIN_STEP`` grey levels."""
     init = prim["init"]
     inside = bright_side(frames[0][1], init)
     rows = []
-    for (number, _), (rho, theta, visible, p) in zip(frames, follow_limb(frames, init, inside, cam, dark=False)):
+    canny, step = (FAINT_CANNY, FAINT_MIN_STEP) if faint else ((CANNY_LOW, CANNY_HIGH), MIN_STEP)
+    for (number, _), (rho, theta, visible, p) in zip(frames, follow_limb(frames, init, inside, cam, False, canny, step)):
         rows.append({"frame": number, "rho": rho, "theta": theta, "rho_px": rho * cam.px,
                      "theta_deg": np.degrees(theta), "visible_px": visible, "u": p[0], "v": p[1]})
     return rows
@@ -367,23 +371,26 @@ def _write_rows(rows, out_csv):
             wr.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
-def make_reference(task, frames, out_csv, dark=False, edge=False):
+def make_reference(task, frames, out_csv, dark=False, edge=False, faint=False):
     """Write the reference CSV of a sequence (``frames``: [(number, grey image)]) for the
     task's only primitive (a line, an ellipse or a cylinder with init points); returns the
     rows. ``dark``: the object is the dark side of the edge (a line: a dark square's side,
     followed from frame to frame near where it was; a cylinder: a dark tube on a light
     background). A cylinder's limbs are each followed as such a side (:func:`follow_limb`),
     in the order of the init points (two per limb). ``edge``: a line that is an edge between
-    two surfaces (:func:`_edge_line_rows`)."""
+    two surfaces (:func:`_edge_line_rows`); ``faint`` (with ``edge``): a step of about ten grey
+    levels, its edge pixels found with lower thresholds."""
     prim = task.raw["scene"][0]
     kind = prim["type"]
     cam = task.camera
     if edge:
         if kind != "line" or not isinstance(prim.get("init"), list) or dark:
             raise ReferenceFitError("--edge is for a line with init points (and not with --dark)")
-        rows = _edge_line_rows(prim, frames, cam)
+        rows = _edge_line_rows(prim, frames, cam, faint)
         _write_rows(rows, out_csv)
         return rows
+    if faint:
+        raise ReferenceFitError("--faint is for an edge (with --edge)")
     if kind == "cylinder":
         rows = _cylinder_rows(prim, frames, cam, dark)
         _write_rows(rows, out_csv)

@@ -541,3 +541,46 @@ def test_a_search_again_near_the_prediction_does_not_take_the_background(primser
                      seq / "ground_truth.csv")
     wrong = next(r for r in res if r.name == "tracked on the wrong object")
     assert wrong.passed, wrong.measured
+
+
+SHEET_FRAMES = 171  # mbt/cube frames 0-170, those of the reference (data/tasks/real_sheet_edge.yaml)
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("init", ["points", "auto"])
+def test_real_faint_edge_of_a_sheet_on_a_table(primservo_exe, tmp_path, init):
+    """mbt/cube's sheet of paper: white on a white table, its lower edge a step of about ten grey
+    levels. From init points, or from `init: {auto: true, near}` (the detector's default
+    thresholds found no edge within 25 px of the pixel: "automatic detection failed"; a line
+    pointed at is now looked for at lowered thresholds when none is found), every frame is
+    tracked, within 0.5 px and 0.2 deg of the reference on the median frame and 1 px and
+    0.6 deg on the worst (a paper's edge, not straight to a pixel)."""
+    need_visp_images("mbt")
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_sheet_edge.yaml").read_text())
+    if init == "auto":
+        raw["scene"][0]["init"] = {"auto": True, "near": [[350, 375]]}
+    task = tf.write_task(raw, tmp_path / "sheet.yaml")
+    reference = REPO / "data" / "reference" / "real_sheet_edge.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images("cylinder"), reference,
+                           tol={**TOL, "line_px": 1.0, "line_deg": 0.6}, extra=["--first", "0", "--last", "170"])
+    assert_every_frame_tracked(res, run_dir, SHEET_FRAMES)
+    assert_median_accuracy(run_dir, reference)
+    if init == "auto":
+        detected = L.read_run(run_dir).summary["detected"]
+        assert len(detected) == 1 and detected[0].get("faint") is True, detected
+
+
+def test_sheet_reference_is_what_the_maker_makes(tmp_path):
+    """data/reference/real_sheet_edge.csv is `primservo-harness reference --edge --faint` of the images."""
+    need_visp_images("mbt")
+    task = tf.load_task(REPO / "data" / "tasks" / "real_sheet_edge.yaml")
+    frames = realref.read_frames(str(images("cylinder")), 0, SHEET_FRAMES - 1)
+    rows = realref.make_reference(task, frames, tmp_path / "r.csv", edge=True, faint=True)
+    shipped = L.read_log_csv(REPO / "data" / "reference" / "real_sheet_edge.csv")
+    assert list(shipped["frame"].astype(int)) == list(range(SHEET_FRAMES)) == [r["frame"] for r in rows]
+    for key in ("rho", "theta"):
+        np.testing.assert_allclose([r[key] for r in rows], shipped[key], rtol=0, atol=1e-8)
+    with pytest.raises(realref.ReferenceFitError, match="no edge of the limb's polarity|too few sub-pixel"):
+        realref.make_reference(task, frames[:1], tmp_path / "r2.csv", edge=True)  # at the usual thresholds
+    with pytest.raises(realref.ReferenceFitError, match="--faint is for an edge"):
+        realref.make_reference(task, frames[:1], tmp_path / "r3.csv", faint=True)

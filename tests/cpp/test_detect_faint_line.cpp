@@ -1,0 +1,73 @@
+// A line a person points at may be fainter than the detector's default
+// thresholds find (app/track/AutoDetect.cpp, kFaintCanny*): mbt/cube's sheet
+// of paper on a white table is a step of about ten grey levels. With near
+// pixels and nothing found at the default thresholds, detection looks again
+// at lowered ones; without a hint it keeps to the strong edges.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+#include "AutoDetect.h"
+
+namespace primservo {
+namespace {
+
+/// A light table (180) with a sheet a little lighter (194) over its left part (u < 150),
+/// and a dark strip (60) on the right (u >= 330): a strong vertical edge far off.
+vpImage<unsigned char> sheetOnTable() {
+  vpImage<unsigned char> I(300, 400, 180);
+  for (unsigned i = 0; i < I.getHeight(); ++i)
+    for (unsigned j = 0; j < I.getWidth(); ++j) {
+      if (j < 150) I[i][j] = 194;
+      if (j >= 330) I[i][j] = 60;
+    }
+  return I;
+}
+
+vpImagePoint pixel(double u, double v) {
+  vpImagePoint p;
+  p.set_uv(u, v);
+  return p;
+}
+
+TEST(DetectFaintLine, APixelOnAFaintEdgeFindsIt) {
+  Detector detector(sheetOnTable());
+  DetectionHint hint;
+  hint.near = {pixel(155, 150)};
+  hint.gate_px = 25;
+  std::string description;
+  nlohmann::json record;
+  const TrackerSeed seed = detector.findLine(hint, description, record);
+  ASSERT_EQ(seed.lines.size(), 1u);
+  EXPECT_NEAR(seed.lines[0][0].get_u(), 149.5, 1.5) << description;
+  EXPECT_NEAR(seed.lines[0][1].get_u(), 149.5, 1.5) << description;
+  EXPECT_EQ(record.value("faint", false), true);
+}
+
+TEST(DetectFaintLine, WithoutAHintTheStrongEdgeIsTaken) {
+  Detector detector(sheetOnTable());
+  std::string description;
+  nlohmann::json record;
+  const TrackerSeed seed = detector.findLine({}, description, record);
+  ASSERT_EQ(seed.lines.size(), 1u);
+  EXPECT_NEAR(seed.lines[0][0].get_u(), 329.5, 1.5) << description;
+  EXPECT_FALSE(record.contains("faint"));
+}
+
+TEST(DetectFaintLine, APixelWhereNoEdgeIsAtAllStillFails) {
+  Detector detector(sheetOnTable());
+  DetectionHint hint;
+  hint.near = {pixel(240, 150)};  // 90 px from either edge
+  hint.gate_px = 25;
+  std::string description;
+  nlohmann::json record;
+  EXPECT_THROW(detector.findLine(hint, description, record), DetectionFailed);
+}
+
+}  // namespace
+}  // namespace primservo
