@@ -23,6 +23,7 @@ constexpr double kCannyLow = 40, kCannyHigh = 120;  // on the Gaussian-smoothed 
 // thresholds: mbt/cube's sheet of paper on the table, an 11-grey step whose
 // gradient is under kCannyHigh, is tracked from init points on all 218 frames.
 constexpr double kFaintCannyLow = 10, kFaintCannyHigh = 30;
+constexpr double kMinFaintLimbRatio = 0.5;  // of the longer limb's support, the shorter's (faint lines)
 constexpr double kLimbAngle = kMaxLimbAngleDeg * M_PI / 180;  // limbs converge under perspective
 constexpr double kMinLimbGap = 4.0;                 // pixels between the two limbs
 constexpr double kMinLimbFacing = 0.5;              // of the shorter limb beside the other
@@ -230,6 +231,19 @@ TrackerSeed Detector::findLineOnce(const DetectionHint &hint, std::string &descr
 }
 
 TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &description, nlohmann::json &record) {
+  try {
+    return findLimbsOnce(hint, description, record);
+  } catch (const DetectionFailed &) {
+    // As for a line (findLine): a cylinder pointed at whose limbs are not both
+    // strong edges (a light tube's limb against a white sheet).
+    if (hint.near.empty() || hint.predicted || faint_lines_added_) throw;
+    addFaintLines();
+    record["faint"] = true;
+    return findLimbsOnce(hint, description, record);
+  }
+}
+
+TrackerSeed Detector::findLimbsOnce(const DetectionHint &hint, std::string &description, nlohmann::json &record) {
   TrackerSeed seed;
   {
     // The two near-parallel lines whose weaker one is the strongest: both limbs must be seen.
@@ -255,6 +269,12 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
         // One object's two sides: they face each other, and the cylinder lies between them.
         if (facingFraction(lines_[i], lines_[j]) < kMinLimbFacing ||
             !sameInsideContrast(image_, lines_[i], lines_[j], kMinLimbContrast))
+          continue;
+        // At the faint thresholds both limbs must be seen over much the same
+        // length: on mbt/cube from frame 210 a tube's limb paired with 41 px of
+        // the cube's edge behind it.
+        if (faint_lines_added_ && std::min(lines_[i].support, lines_[j].support) <
+                                      kMinFaintLimbRatio * std::max(lines_[i].support, lines_[j].support))
           continue;
         double score = std::min(lines_[i].support, lines_[j].support);
         if (!hint.near.empty()) {

@@ -101,6 +101,8 @@ class Detector {
   /// findLine on the lines found so far (the faint ones, once added, among them).
   TrackerSeed findLineOnce(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findLimbs(const DetectionHint &hint, std::string &description, nlohmann::json &record);
+  /// findLimbs on the lines found so far (the faint ones, once added, among them).
+  TrackerSeed findLimbsOnce(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findQuadrilateral(const DetectionHint &hint, std::string &description, nlohmann::json &record);
   TrackerSeed findEllipse(const DetectionHint &hint, std::string &description, nlohmann::json &record);
 

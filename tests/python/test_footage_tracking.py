@@ -584,3 +584,41 @@ def test_sheet_reference_is_what_the_maker_makes(tmp_path):
         realref.make_reference(task, frames[:1], tmp_path / "r2.csv", edge=True)  # at the usual thresholds
     with pytest.raises(realref.ReferenceFitError, match="--faint is for an edge"):
         realref.make_reference(task, frames[:1], tmp_path / "r3.csv", faint=True)
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("first,near", [(100, [227.7, 150]), (180, [218.3, 150]), (200, [227.6, 150])])
+def test_real_cylinder_detected_late_in_the_sequence(primservo_exe, tmp_path, first, near):
+    """mbt/cube's tube found by `init: {auto: true, near}` (a pixel between its limbs) when the run
+    starts late: every frame from there tracked, on the tube. From frame 175 on its right limb,
+    light grey against the white sheet, is no edge at the default thresholds ("automatic
+    detection failed: no pair of near-parallel edges within 25 px"); the faint edges are looked
+    at then, their pairs kept to limbs of much the same length (from frame 210 the limb paired
+    with 41 px of the cube's edge behind the tube). The median frame within the issue's 0.5 px
+    and 0.2 deg; the worst, from these starts, 0.79-0.85 px and up to 0.39 deg (0.57 px and
+    0.19 deg from frame 0, with the templates learnt there)."""
+    need_visp_images("mbt")
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_cylinder.yaml").read_text())
+    raw["scene"][0]["init"] = {"auto": True, "near": [near]}
+    task = tf.write_task(raw, tmp_path / "late.yaml")
+    reference = REPO / "data" / "reference" / "real_cylinder.csv"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images("cylinder"), reference,
+                           tol={**TOL, "line_px": 1.0, "line_deg": 0.5}, extra=["--first", str(first)])
+    assert_every_frame_tracked(res, run_dir, 218 - first)
+    assert_median_accuracy(run_dir, reference)
+
+
+@pytest.mark.issue8_tracker
+def test_real_cylinder_detected_late_is_not_paired_with_the_cube(primservo_exe, tmp_path):
+    """From frame 210 of mbt/cube the tube's right limb is no edge even at the faint thresholds,
+    and 41 px of the cube's edge behind it paired with its left limb (6 rows on another
+    object). Faint pairs must be seen over much the same length: whatever is tracked from there
+    is the tube."""
+    need_visp_images("mbt")
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_cylinder.yaml").read_text())
+    raw["scene"][0]["init"] = {"auto": True, "near": [[230.9, 150]]}
+    task = tf.write_task(raw, tmp_path / "late.yaml")
+    res, _ = C.check(task, None, tmp_path / "run", primservo_exe, "run", images("cylinder"),
+                     REPO / "data" / "reference" / "real_cylinder.csv", extra=["--first", "210"])
+    wrong = next(r for r in res if r.name == "tracked on the wrong object")
+    assert wrong.passed, C.format_table(res)
