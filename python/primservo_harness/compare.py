@@ -24,6 +24,7 @@ import random
 import shutil
 import subprocess
 from dataclasses import dataclass
+from typing import Optional
 from pathlib import Path
 
 import numpy as np
@@ -42,7 +43,9 @@ REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "el
         ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
         ("real-dot", "real_dot", "mire-2"), ("real-cube-dot", "real_cube_dot", "cube"),
         ("real-cylinder", "real_cylinder", "mbt/cube"),
-        ("real-castel-platform", "real_castel_platform", "mbt-depth/castel/castel")]
+        ("real-castel-platform", "real_castel_platform", "mbt-depth/castel/castel"),
+        ("real-sheet-edge", "real_sheet_edge", "mbt/cube")]
+REAL_LAST = {"real-sheet-edge": 170}  # the last file number a real sequence's reference covers, when not all
 REAL_PATTERN = {"mbt/cube": "image%04d.pgm", "mbt-depth/castel/castel": "image_%04d.pgm"}  # when not image.%04d.pgm
 HANDHELD = ["line", "cylinder", "sphere"]
 
@@ -55,6 +58,7 @@ class Sequence:
     ground_truth: Path
     frames: int
     step: int = 1  # every step-th file is read; frames counts those read
+    last: Optional[int] = None  # the last file number read (None: to the end)
 
 
 @dataclass
@@ -148,8 +152,8 @@ def every(seqs, step):
     """The sequences read every step-th frame (their frame counts those read)."""
     if step == 1:
         return list(seqs)
-    return [Sequence(f"{s.name} ({_every_nth(step)})", s.task, s.images, s.ground_truth, len(range(0, s.frames, step)), step)
-            for s in seqs]
+    return [Sequence(f"{s.name} ({_every_nth(step)})", s.task, s.images, s.ground_truth, len(range(0, s.frames, step)), step,
+                     s.last) for s in seqs]
 
 
 def sequences(out_dir, generate_missing=True):
@@ -166,8 +170,11 @@ def sequences(out_dir, generate_missing=True):
         if (VISP_IMAGES / sub).is_dir():
             pattern = REAL_PATTERN.get(sub, "image.%04d.pgm")
             frames = len(list((VISP_IMAGES / sub).glob(pattern.replace("%04d", "[0-9]" * 4))))
+            last = REAL_LAST.get(name)
+            if last is not None:
+                frames = min(frames, last + 1)  # these sequences number their files from 0
             seqs.append(Sequence(name, REPO / "data" / "tasks" / f"{task}.yaml", str(VISP_IMAGES / sub / pattern),
-                                 REPO / "data" / "reference" / f"{task}.csv", frames))
+                                 REPO / "data" / "reference" / f"{task}.csv", frames, last=last))
     return seqs
 
 
@@ -206,7 +213,9 @@ def _row(seq, tracker, errors, frames=None):
 def primservo_errors(seq, exe, run_dir):
     """Run `primservo run` with the task's (default) tracker settings and measure it."""
     task = tf.load_task(seq.task)
-    run_primservo(exe, "run", seq.task, run_dir, seq.images, extra=["-q", *(["--step", str(seq.step)] if seq.step > 1 else [])])
+    run_primservo(exe, "run", seq.task, run_dir, seq.images,
+                  extra=["-q", *(["--step", str(seq.step)] if seq.step > 1 else []),
+                         *(["--last", str(seq.last)] if seq.last is not None else [])])
     try:
         log = L.read_run(run_dir)
     except L.LogError:
@@ -223,9 +232,10 @@ def primservo_row(seq, exe, run_dir):
     return _row(seq, "primservo (defaults)", primservo_errors(seq, exe, run_dir))
 
 
-def _bare_run(bare, kind, images, points, step=1):
+def _bare_run(bare, kind, images, points, step=1, last=None):
     init = ",".join(f"{c:.3f}" for p in points for c in p)
-    res = subprocess.run([str(bare), kind, "--images", images, "--init", init, "--step", str(step)],
+    res = subprocess.run([str(bare), kind, "--images", images, "--init", init, "--step", str(step),
+                          *(["--last", str(last)] if last is not None else [])],
                          capture_output=True, text=True)
     if res.returncode != 0:
         raise HarnessError(f"bare_me_track exited {res.returncode}: {res.stderr.strip()[-200:]}")
@@ -251,7 +261,7 @@ def bare_errors(seq, bare):
         limbs = [("rho", "theta", init[:2])] if kind == "line" else [("rho1", "theta1", init[:2]), ("rho2", "theta2", init[2:4])]
         tracked, drho, dth = None, None, None
         for rk, tk, pts in limbs:
-            out = _bare_run(bare, "line", seq.images, pts, seq.step)
+            out = _bare_run(bare, "line", seq.images, pts, seq.step, seq.last)
             j = np.array([gframe.get(int(f), -1) for f in out["frame"]])
             er, et = np.full(len(j), np.nan), np.full(len(j), np.nan)
             for i, jj in enumerate(j):
@@ -265,7 +275,7 @@ def bare_errors(seq, bare):
             drho = er if drho is None else np.fmax(drho, er)
             dth = et if dth is None else np.fmax(dth, et)
         return Errors(np.asarray(tracked, bool), drho, dth, np.full(len(drho), np.nan))
-    out = _bare_run(bare, "ellipse", seq.images, init, seq.step)
+    out = _bare_run(bare, "ellipse", seq.images, init, seq.step, seq.last)
     xk, yk = ("xc", "yc") if "xc" in gt else ("x", "y")
     dc = np.full(len(out["frame"]), np.nan)
     for i, f in enumerate(out["frame"]):
