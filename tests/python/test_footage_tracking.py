@@ -622,3 +622,92 @@ def test_real_cylinder_detected_late_is_not_paired_with_the_cube(primservo_exe, 
                      REPO / "data" / "reference" / "real_cylinder.csv", extra=["--first", "210"])
     wrong = next(r for r in res if r.name == "tracked on the wrong object")
     assert wrong.passed, C.format_table(res)
+
+
+# ViSP-images/mbt-depth/Castle-simu: 40 frames (640x480) of the castle model rendered by
+# another renderer than ours, with the camera pose of each frame (CameraPose/Camera_NNN.txt,
+# cMo) and the model (Models/chateau_parts/chateau_tower.cao). The truth of a model edge is
+# its two corners projected with the pose (px = py = 700, u0 = 320, v0 = 240: Config/
+# chateau.xml); that renderer's pixel (i, j) covers [j, j + 1) x [i, i + 1), so a projected
+# point lies at index u - 0.5 (without that, both edges below are 0.45 px off on every frame).
+CASTLE_SIMU = VISP_IMAGES / "mbt-depth" / "Castle-simu"
+TOWER_CORNERS = {"front_bottom": ([-0.03944, 0.08076, 0.039], [0.04056, 0.08076, 0.039]),
+                 "front_right": ([0.04056, 0.17876, 0.039], [0.04056, 0.08076, 0.039])}
+
+
+def castle_simu_edge(tmp_path, edge):
+    """(task, truth CSV) of a tower edge of Castle-simu: init points at a quarter and three
+    quarters of its projection in frame 1, and its (rho, theta) on every frame."""
+    from primservo_harness.realref import line_features
+    a3, b3 = (np.asarray(p) for p in TOWER_CORNERS[edge])
+    task = tmp_path / f"{edge}.yaml"
+    rows, theta_ref, cam = [], None, None
+    for f in range(1, 41):
+        pose = np.loadtxt(CASTLE_SIMU / "CameraPose" / f"Camera_{f:03d}.txt")
+        ends = []
+        for p in (a3, b3):
+            c = pose[:3, :3] @ p + pose[:3, 3]
+            ends.append(np.array([700 * c[0] / c[2] + 320, 700 * c[1] / c[2] + 240]) - 0.5)
+        if f == 1:
+            init = [np.round(ends[0] + t * (ends[1] - ends[0]), 2).tolist() for t in (0.25, 0.75)]
+            raw = {"name": f"castle-simu-{edge}",
+                   "camera": {"px": 700, "py": 700, "u0": 320, "v0": 240, "width": 640, "height": 480},
+                   "scene": [{"type": "line", "init": init}], "desired_features": [0, 0], "desired_depth": 0.5,
+                   "control": {"lambda": 0.5, "dt": 0.04}}
+            tf.write_task(raw, task)
+            cam = tf.load_task(task).camera
+        rho, theta = line_features(ends[0], ends[1] - ends[0], cam, theta_ref)
+        theta_ref = theta
+        rows.append(f"{f},{rho:.10g},{theta:.10g}")
+    truth = tmp_path / f"{edge}_truth.csv"
+    truth.write_text("frame,rho,theta\n" + "\n".join(rows) + "\n")
+    return task, truth
+
+
+def castle_simu_errors(primservo_exe, tmp_path, edge, extra=()):
+    task, truth = castle_simu_edge(tmp_path, edge)
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run",
+                           CASTLE_SIMU / "Images" / "Image_%04d.pgm", truth, tol={**TOL, "line_px": 1.0, "line_deg": 0.4},
+                           extra=list(extra))
+    log = L.read_run(run_dir)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, truth, names)
+    drho, dth = C.line_errors_per_row(log, names)
+    return res, log, drho * 700, np.degrees(dth)
+
+
+@pytest.mark.issue8_tracker
+def test_castle_simu_tower_bottom_edge_against_the_model_and_poses(primservo_exe, tmp_path):
+    """Another renderer's frames, a truth from the model and the poses: the tower's front bottom
+    edge tracked on all 40 frames, within 0.3 px and 0.1 deg on the median frame and 1 px and
+    0.3 deg on the worst (measured 0.12 px / 0.04 deg and 0.97 px / 0.25 deg)."""
+    if not CASTLE_SIMU.is_dir():
+        pytest.skip(f"{CASTLE_SIMU} is missing: install Debian's visp-images-data")
+    res, log, drho, dth = castle_simu_errors(primservo_exe, tmp_path, "front_bottom")
+    assert_every_frame_tracked(res, log.path, 40)
+    assert np.median(drho) < 0.3 and np.median(dth) < 0.1, (np.round(drho, 2), np.round(dth, 2))
+
+
+@pytest.mark.issue8_tracker
+def test_castle_simu_tower_right_edge_while_it_is_the_silhouette(primservo_exe, tmp_path):
+    """The tower's front right edge, frames 1-27, where it is the tower's silhouette against the
+    dark ground: within 0.3 px and 0.4 deg on every frame."""
+    if not CASTLE_SIMU.is_dir():
+        pytest.skip(f"{CASTLE_SIMU} is missing: install Debian's visp-images-data")
+    res, log, drho, dth = castle_simu_errors(primservo_exe, tmp_path, "front_right", ["--last", "27"])
+    assert_every_frame_tracked(res, log.path, 27)
+    assert drho.max() < 0.3 and dth.max() < 0.4, (np.round(drho, 2), np.round(dth, 2))
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.xfail(strict=True, reason="open: from frame 28 the edge is a crease beside the right face's silhouette, "
+                                       "which the line follows 2-8 px off, then it is lost and re-detected 14-17 px off")
+def test_castle_simu_tower_right_edge_when_it_turns_into_a_crease(primservo_exe, tmp_path):
+    """Frames 28-40: the right face comes into view, the edge is now between the lit front face
+    and the grey right face, and the right face's own silhouette (stronger, the same sign)
+    moves away from it. Every tracked frame should stay within 1 px of the truth."""
+    if not CASTLE_SIMU.is_dir():
+        pytest.skip(f"{CASTLE_SIMU} is missing: install Debian's visp-images-data")
+    _, log, drho, _ = castle_simu_errors(primservo_exe, tmp_path, "front_right")
+    tracked = np.asarray(log.col("tracked")) == 1
+    assert tracked.all() and drho[tracked].max() < 1.0, np.round(drho, 2)
