@@ -316,13 +316,24 @@ class LinesTracker : public PrimitiveTracker {
 
   /// A fit is kept while enough sites support it for the length in view and
   /// they lie on it: not a fraction of the sites the line started with.
-  void judgeLine(size_t k) const {
+  void judgeLine(const vpImage<unsigned char> &I, size_t k) const {
     const double expected = visible_px_[k] / settings_.sample_step;
     const unsigned sites = lines_[k]->numberOfSignal();
     if (sites < std::max<double>(kMinSites, settings_.min_site_fraction * expected))
       throw TrackingLost("line " + std::to_string(k) + ": only " + std::to_string(sites) + " moving-edge sites on the " +
                          std::to_string(static_cast<int>(visible_px_[k])) + " px in view (expected about " +
                          std::to_string(static_cast<int>(expected)) + ")");
+    // Too few of ViSP's sites refined to an edge for a fit of their own: the
+    // line is ViSP's, and it stands only where the line's template says its
+    // sites are on the line (a blurred limb at --step 3, ramps too wide to
+    // refine, ViSP's line 0.5 px off). Without a template that says so they
+    // are not the line: the shading inside a limb that had left the image,
+    // found by a wide search the frame after a re-detection (no template learnt
+    // by the border), 26 sites and one edge, 8.7 px off and logged tracked.
+    const size_t supporting = k < line_inliers_.size() ? line_inliers_[k].size() : 0;
+    if (supporting < kMinSites && !sitesLookLikeTheLine(I, k))
+      throw TrackingLost("line " + std::to_string(k) + ": only " + std::to_string(supporting) + " of its " +
+                         std::to_string(sites) + " moving-edge sites lie on an edge, and they do not look like the line");
     if (residuals_[k] > settings_.max_residual_px)
       throw TrackingLost("line " + std::to_string(k) + ": the edge does not fit a line (median residual " +
                          std::to_string(residuals_[k]) + " px)");
@@ -554,7 +565,7 @@ class LinesTracker : public PrimitiveTracker {
     expected_ = *target;
     measureLine(I, k);
     expected_.reset();
-    judgeLine(k);
+    judgeLine(I, k);
   }
 
   /// What one search of line k left: its moving edges and its measurement.
@@ -590,6 +601,20 @@ class LinesTracker : public PrimitiveTracker {
     if (!within(kMaxGainRatio)) return INFINITY;
     // A contrast in doubt makes the look in doubt, whatever the profile's shape.
     return within(kDoubtfulGainRatio) ? fit->mismatch : std::max(fit->mismatch, 2 * kDoubtfulMismatch);
+  }
+
+  /// Whether ViSP's sites of line k, at ViSP's line, fit the line's template
+  /// over its width as a re-detected candidate must (false with no template
+  /// or too little in view to say).
+  bool sitesLookLikeTheLine(const vpImage<unsigned char> &I, size_t k) const {
+    if (!templates_[k]) return false;
+    std::vector<vpImagePoint> sites;
+    for (const auto &site : lines_[k]->getMeList())
+      if (site.getState() == vpMeSite::NO_SUPPRESSION) sites.emplace_back(site.get_ifloat(), site.get_jfloat());
+    ImageLine aligned = measurement_.lines[k];
+    alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
+    const auto fit = compareWithTemplate(I, cam_, aligned, sites, *templates_[k]);
+    return fit && fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio && fit->mismatch <= kMaxMismatch;
   }
 
   /// Whether line k as measured now fits its own template over its width

@@ -543,6 +543,30 @@ def test_a_search_again_near_the_prediction_does_not_take_the_background(primser
     assert wrong.passed, wrong.measured
 
 
+@pytest.mark.issue8_tracker
+def test_sites_with_no_edge_under_them_are_not_the_limb(primservo_exe, tmp_path):
+    """Hand-held cylinder variant 11 (compare-trackers' variants 9-16): re-detected at frame 30
+    with its right limb 14 px from the right border (no template learnt there), the limb leaves
+    the image at 16 px a frame. In frame 31 the wide search put 26 of ViSP's sites on the shading
+    inside the cylinder, only one of them refined to an edge, and ViSP's own line through them,
+    8.7 px off, was logged tracked. A line too few of whose sites refine to an edge stands now
+    only where its template says they lie on it (LineTracker.cpp, sitesLookLikeTheLine)."""
+    from primservo_harness.compare import variant_spec
+    from primservo_harness.generate import generate
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(variant_spec("cylinder", 11), sort_keys=False))
+    seq = Path(generate(spec, tmp_path / "seq")["out"])
+    res, run_dir = C.check(seq / "task.yaml", None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
+                           seq / "ground_truth.csv")
+    wrong = next(r for r in res if r.name == "tracked on the wrong object")
+    assert wrong.passed, wrong.measured
+    # The frame before it was re-detected and tracked: the change must not lose that one.
+    log = L.read_run(run_dir)
+    tracked = dict(zip(np.asarray(log.col("iter"), int), np.asarray(log.col("tracked"), int)))
+    assert tracked[30] == 1 and tracked[31] == 0, (tracked.get(30), tracked.get(31))
+
+
 SHEET_FRAMES = 171  # mbt/cube frames 0-170, those of the reference (data/tasks/real_sheet_edge.yaml)
 
 
