@@ -522,6 +522,19 @@ def test_edge_reference_follows_the_brighter_side():
     assert far[1] > 1000
 
 
+def check_variant(primservo_exe, tmp_path, primitive, index):
+    """`check --mode run` of compare-trackers' hand-held variant `index` of `primitive`, generated
+    here: (results, run folder)."""
+    from primservo_harness.compare import variant_spec
+    from primservo_harness.generate import generate
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(variant_spec(primitive, index), sort_keys=False))
+    seq = Path(generate(spec, tmp_path / "seq")["out"])
+    return C.check(seq / "task.yaml", None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
+                   seq / "ground_truth.csv")
+
+
 @pytest.mark.issue8_tracker
 def test_a_search_again_near_the_prediction_does_not_take_the_background(primservo_exe, tmp_path):
     """Hand-held sphere variant 12 (compare-trackers' variants 9-16, made to judge changes):
@@ -531,14 +544,7 @@ def test_a_search_again_near_the_prediction_does_not_take_the_background(primser
     the sphere, and the gate, loose after a re-detection, let it through: a row on another
     object. That fit is kept now only when it holds more of the contour than the wide one,
     half of it at least, its edges within 1 px (EllipseTracker.cpp, narrowFitHolds)."""
-    from primservo_harness.compare import variant_spec
-    from primservo_harness.generate import generate
-
-    spec = tmp_path / "spec.yaml"
-    spec.write_text(yaml.safe_dump(variant_spec("sphere", 12), sort_keys=False))
-    seq = Path(generate(spec, tmp_path / "seq")["out"])
-    res, _ = C.check(seq / "task.yaml", None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
-                     seq / "ground_truth.csv")
+    res, _ = check_variant(primservo_exe, tmp_path, "sphere", 12)
     wrong = next(r for r in res if r.name == "tracked on the wrong object")
     assert wrong.passed, wrong.measured
 
@@ -551,14 +557,7 @@ def test_sites_with_no_edge_under_them_are_not_the_limb(primservo_exe, tmp_path)
     inside the cylinder, only one of them refined to an edge, and ViSP's own line through them,
     8.7 px off, was logged tracked. A line too few of whose sites refine to an edge stands now
     only where its template says they lie on it (LineTracker.cpp, sitesLookLikeTheLine)."""
-    from primservo_harness.compare import variant_spec
-    from primservo_harness.generate import generate
-
-    spec = tmp_path / "spec.yaml"
-    spec.write_text(yaml.safe_dump(variant_spec("cylinder", 11), sort_keys=False))
-    seq = Path(generate(spec, tmp_path / "seq")["out"])
-    res, run_dir = C.check(seq / "task.yaml", None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.png",
-                           seq / "ground_truth.csv")
+    res, run_dir = check_variant(primservo_exe, tmp_path, "cylinder", 11)
     wrong = next(r for r in res if r.name == "tracked on the wrong object")
     assert wrong.passed, wrong.measured
     # The frame before it was re-detected and tracked: the change must not lose that one.
