@@ -46,6 +46,9 @@ constexpr double kConsensusNearPx = 2.0, kConsensusTurnDeg = 1.0;
 // 6 of 35 sites of a hand-held line at --step 3, 75 px a frame, lay on its
 // parallel distractor).
 constexpr double kMinConsensusFraction = 1.0 / 3;
+// Sites off the consensus that ran on past its end: this fraction of them lie
+// beyond the ends of its sites (continuesPastItsEnd).
+constexpr double kMinBeyondEndFraction = 0.7;
 // A fit is kept while its angle is known within kMaxAngleSigmaDeg (one standard
 // error), its sites' scatter taken as at least kMinScatterPx.
 constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2;
@@ -439,7 +442,8 @@ class LinesTracker : public PrimitiveTracker {
           support(cam_, *consensus, edges, kSupportPx) >= kMinConsensusFraction * edges.size() &&
           (lineGap(cam_, *expected_, *consensus, extent) <= kConsensusNearPx ||
            std::fabs(std::remainder(consensus->theta - expected_->theta, M_PI)) <= vpMath::rad(kConsensusTurnDeg)) &&
-          lineGap(cam_, *expected_, *consensus, extent) < lineGap(cam_, *expected_, result, extent)) {
+          (lineGap(cam_, *expected_, *consensus, extent) < lineGap(cam_, *expected_, result, extent) ||
+           continuesPastItsEnd(*consensus, result, edges, extent))) {
         // The other edge's sites leave the line (ViSP drops them) and the fit.
         const LineDistance to_consensus(cam_, *consensus);
         size_t kept = 0;
@@ -481,6 +485,26 @@ class LinesTracker : public PrimitiveTracker {
     const double limit = std::max(kOutlierPx, 3 * 1.4826 * residuals_[k]);
     for (size_t i = 0; i < sources.size(); ++i)
       if (distances[i] > limit) sources[i]->setState(vpMeSite::M_ESTIMATOR);
+  }
+
+  /// Whether the consensus is the line and the rest of the sites ran on past
+  /// its end onto another edge that continues it at an angle (Castle-simu's
+  /// tower edge, the edge of a block below it nearly in line and then turning
+  /// away: the fit between the two, then the line lost). Most of the sites lie
+  /// on the consensus and fewer than half on the fit; those off the consensus
+  /// lie beyond its ends (kMinBeyondEndFraction of them, and kMinSites at
+  /// least: an edge), not among its sites (scattered sites over texture: up
+  /// to 67 % of them, 7 sites, over compare-trackers' sequences at --step 1
+  /// and 3; the tower's 12 of 16); and the consensus lies no farther
+  /// than kConsensusNearPx beyond the fit from the prediction (the fit between
+  /// the two edges is nearer to a prediction made from the frames it pulled).
+  bool continuesPastItsEnd(const ImageLine &consensus, const ImageLine &fit, const std::vector<vpImagePoint> &edges,
+                           const std::array<vpImagePoint, 2> &extent) const {
+    const size_t n = edges.size();
+    const PointsOffLine off = pointsOffLine(cam_, consensus, edges, kSupportPx);
+    return 2 * support(cam_, consensus, edges, kSupportPx) > n && 2 * support(cam_, fit, edges, kSupportPx) < n &&
+           off.beyond >= kMinSites && off.beyond >= kMinBeyondEndFraction * off.off &&
+           lineGap(cam_, *expected_, consensus, extent) <= lineGap(cam_, *expected_, fit, extent) + kConsensusNearPx;
   }
 
   /// The sites' line `line` (fitted on inliers_) placed where its edge's

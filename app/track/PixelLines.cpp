@@ -77,6 +77,26 @@ double medianDistance(const vpCameraParameters &cam, const ImageLine &line, cons
   return medianInPlace(buffer);
 }
 
+PointsOffLine pointsOffLine(const vpCameraParameters &cam, const ImageLine &line, const std::vector<vpImagePoint> &points,
+                            double near_px) {
+  const LineDistance to(cam, line);
+  // The abscissa along the line in pixels: the direction (−sin θ / px, cos θ / py), normalised.
+  const double du = -std::sin(line.theta) / cam.get_px(), dv = std::cos(line.theta) / cam.get_py();
+  const double norm = std::hypot(du, dv);
+  auto along = [&](const vpImagePoint &p) { return (p.get_u() * du + p.get_v() * dv) / norm; };
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto &p : points)
+    if (to(p) <= near_px) lo = std::min(lo, along(p)), hi = std::max(hi, along(p));
+  PointsOffLine counts;
+  for (const auto &p : points) {
+    if (to(p) <= near_px) continue;
+    ++counts.off;
+    const double t = along(p);
+    if (t < lo || t > hi) ++counts.beyond;
+  }
+  return counts;
+}
+
 std::optional<ImageLine> bestSupportedLine(const vpCameraParameters &cam, const std::vector<vpImagePoint> &points,
                                            const ImageLine &near, double near_px, double min_pair_px,
                                            size_t min_points) {

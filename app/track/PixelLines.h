@@ -41,6 +41,15 @@ size_t support(const vpCameraParameters &cam, const ImageLine &line, const std::
 /// The median distance (pixels) from `points` to `line`; `buffer` is working space.
 double medianDistance(const vpCameraParameters &cam, const ImageLine &line, const std::vector<vpImagePoint> &points,
                       std::vector<double> &buffer);
+/// Of `points`, those farther than `near_px` from `line` (`off`), and how many
+/// of those lie beyond the ends of the points near it, along it (`beyond`):
+/// nearly all where another edge continues the line past its end, few where
+/// the far points are scattered among the near ones.
+struct PointsOffLine {
+  size_t off = 0, beyond = 0;
+};
+PointsOffLine pointsOffLine(const vpCameraParameters &cam, const ImageLine &line, const std::vector<vpImagePoint> &points,
+                            double near_px);
 /// The line through two of `points` (at least `min_pair_px` apart) that most
 /// of them lie on (within `near_px`); of those alike, the nearest to `near`
 /// at the points' ends. Every pair when there are few points, pairs at a

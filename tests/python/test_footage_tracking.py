@@ -723,14 +723,16 @@ def test_castle_simu_tower_right_edge_while_it_is_the_silhouette(primservo_exe, 
 
 
 @pytest.mark.issue8_tracker
-@pytest.mark.xfail(strict=True, reason="open: from frame 28 the edge is a crease beside the right face's silhouette, "
-                                       "which the line follows 2-8 px off, then it is lost and re-detected 14-17 px off")
-def test_castle_simu_tower_right_edge_when_it_turns_into_a_crease(primservo_exe, tmp_path):
-    """Frames 28-40: the right face comes into view, the edge is now between the lit front face
-    and the grey right face, and the right face's own silhouette (stronger, the same sign)
-    moves away from it. Every tracked frame should stay within 1 px of the truth."""
+def test_castle_simu_tower_right_edge_past_a_block_that_continues_it(primservo_exe, tmp_path):
+    """All 40 frames of the tower's front right edge. From frame 27 ViSP's sites run on past the
+    tower's bottom corner onto the edge of a block below it, nearly in line with it and then
+    turning away (same contrast): the fit lay between the two, 2-8 px off and logged tracked,
+    then the line was lost (frame 32) and re-detected 14-17 px off. The sites most of the edge
+    points lie on win, the block's sites beyond them dropped: every frame tracked, within 1 px
+    and 0.4 deg of the model's edge on each (measured: 0.24 px and 0.37 deg at worst, the angle
+    at frame 21, while the edge is the silhouette; frames 28-40: 0.09 px and 0.07 deg)."""
     if not CASTLE_SIMU.is_dir():
         pytest.skip(f"{CASTLE_SIMU} is missing: install Debian's visp-images-data")
-    _, log, drho, _ = castle_simu_errors(primservo_exe, tmp_path, "front_right")
-    tracked = np.asarray(log.col("tracked")) == 1
-    assert tracked.all() and drho[tracked].max() < 1.0, np.round(drho, 2)
+    res, log, drho, dth = castle_simu_errors(primservo_exe, tmp_path, "front_right")
+    assert_every_frame_tracked(res, log.path, 40)
+    assert drho.max() < 1.0 and dth.max() < 0.4, (np.round(drho, 2), np.round(dth, 2))
