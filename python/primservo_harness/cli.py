@@ -1,6 +1,6 @@
 """``primservo-harness``: the command line of the harness (parsing only; logic lives in the modules).
 
-Subcommands: generate, check, reference, compare-trackers, plot, view, sweep, report, linkage. The long
+Subcommands: generate, check, reference, compare-trackers, castle-edges, plot, view, sweep, report, linkage. The long
 ones (generate, check, plot, view, sweep) print progress lines on stderr; ``--quiet`` turns them off. Known errors (bad files, bad config,
 no executable) print one line and exit 2; failed checks exit 1.
 """
@@ -55,6 +55,22 @@ def _compare(a):
     (Path(a.out) / ("compare.md" if a.step == 1 else f"compare_step{a.step}.md")).write_text(table + "\n")
     print(table)
     print("errors: median / max over the tracked frames")
+    return 0
+
+
+def _castle_edges(a):
+    from pathlib import Path
+    from . import castle_simu as cs
+    if a.min_px < 2:
+        raise SystemExit("castle-edges: --min-px must be 2 or more")
+    folder = Path(a.folder) if a.folder else cs.FOLDER
+    if not (folder / "CameraPose").is_dir():
+        raise SystemExit(f"castle-edges: {folder} holds no CameraPose/: install Debian's visp-images-data")
+    table = cs.format_markdown(cs.track_every_edge(a.out, a.primservo, folder, a.min_px))
+    Path(a.out).mkdir(parents=True, exist_ok=True)
+    (Path(a.out) / "castle_edges.md").write_text(table + "\n")
+    print(table)
+    print("errors against the model's edge projected with each frame's pose, over the tracked frames")
     return 0
 
 
@@ -163,6 +179,16 @@ def build_parser():
                    help="both trackers read every Nth frame: N times the recordings' image motion (default 1; "
                         "compare.md then goes to OUT/compare_stepN.md)")
     m.set_defaults(func=_compare)
+
+    e = sub.add_parser("castle-edges", help="primservo run (defaults) on every edge of Castle-simu's tower, "
+                                            "against the model and the recorded poses")
+    e.add_argument("--out", default="out/castle_edges", help="runs and castle_edges.md (default out/castle_edges)")
+    e.add_argument("--primservo", default=None)
+    e.add_argument("--folder", default=None, help="the Castle-simu folder (default: visp-images-data's, "
+                                                  "/usr/share/visp-images-data/ViSP-images/mbt-depth/Castle-simu)")
+    e.add_argument("--min-px", type=float, default=60,
+                   help="an edge is tracked over the frames where at least this much of it is in view (default 60)")
+    e.set_defaults(func=_castle_edges)
 
     p = sub.add_parser("plot", help="the paper's panels from a run folder, or several runs overlaid")
     p.add_argument("run_dir", nargs="+", help="run folder(s) of primservo simulate/run (log.csv, summary.json, task.yaml)")

@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from conftest import HANDHELD, REPO, tracker_override
+from primservo_harness import castle_simu as CS
 from primservo_harness import check as C
 from primservo_harness import logs as L
 from primservo_harness import realref
@@ -648,43 +649,19 @@ def test_real_cylinder_detected_late_is_not_paired_with_the_cube(primservo_exe, 
 
 
 # ViSP-images/mbt-depth/Castle-simu: 40 frames (640x480) of the castle model rendered by
-# another renderer than ours, with the camera pose of each frame (CameraPose/Camera_NNN.txt,
-# cMo) and the model (Models/chateau_parts/chateau_tower.cao). The truth of a model edge is
-# its two corners projected with the pose (px = py = 700, u0 = 320, v0 = 240: Config/
-# chateau.xml); that renderer's pixel (i, j) covers [j, j + 1) x [i, i + 1), so a projected
-# point lies at index u - 0.5 (without that, both edges below are 0.45 px off on every frame).
-CASTLE_SIMU = VISP_IMAGES / "mbt-depth" / "Castle-simu"
-TOWER_CORNERS = {"front_bottom": ([-0.03944, 0.08076, 0.039], [0.04056, 0.08076, 0.039]),
-                 "front_right": ([0.04056, 0.17876, 0.039], [0.04056, 0.08076, 0.039])}
+# another renderer than ours, with the camera pose of each frame and the model: the truth of a
+# tower edge is its two corners projected with the pose (primservo_harness.castle_simu; that
+# renderer's pixel (i, j) covers [j, j + 1) x [i, i + 1): without the half-pixel shift, both
+# edges below are 0.45 px off on every frame). Corners 1-2: the front face's bottom edge; 2-3:
+# its right edge.
+CASTLE_SIMU = CS.FOLDER
+TOWER_EDGES = {"front_bottom": (1, 2), "front_right": (2, 3)}
 
 
 def castle_simu_edge(tmp_path, edge):
-    """(task, truth CSV) of a tower edge of Castle-simu: init points at a quarter and three
-    quarters of its projection in frame 1, and its (rho, theta) on every frame."""
-    from primservo_harness.realref import line_features
-    a3, b3 = (np.asarray(p) for p in TOWER_CORNERS[edge])
-    task = tmp_path / f"{edge}.yaml"
-    rows, theta_ref, cam = [], None, None
-    for f in range(1, 41):
-        pose = np.loadtxt(CASTLE_SIMU / "CameraPose" / f"Camera_{f:03d}.txt")
-        ends = []
-        for p in (a3, b3):
-            c = pose[:3, :3] @ p + pose[:3, 3]
-            ends.append(np.array([700 * c[0] / c[2] + 320, 700 * c[1] / c[2] + 240]) - 0.5)
-        if f == 1:
-            init = [np.round(ends[0] + t * (ends[1] - ends[0]), 2).tolist() for t in (0.25, 0.75)]
-            raw = {"name": f"castle-simu-{edge}",
-                   "camera": {"px": 700, "py": 700, "u0": 320, "v0": 240, "width": 640, "height": 480},
-                   "scene": [{"type": "line", "init": init}], "desired_features": [0, 0], "desired_depth": 0.5,
-                   "control": {"lambda": 0.5, "dt": 0.04}}
-            tf.write_task(raw, task)
-            cam = tf.load_task(task).camera
-        rho, theta = line_features(ends[0], ends[1] - ends[0], cam, theta_ref)
-        theta_ref = theta
-        rows.append(f"{f},{rho:.10g},{theta:.10g}")
-    truth = tmp_path / f"{edge}_truth.csv"
-    truth.write_text("frame,rho,theta\n" + "\n".join(rows) + "\n")
-    return task, truth
+    """(task, truth CSV) of a tower edge of Castle-simu over its 40 frames: init points at a
+    quarter and three quarters of its projection in frame 1."""
+    return CS.write_edge_task(CS.load_tower(), CASTLE_SIMU, TOWER_EDGES[edge], 1, 40, tmp_path / edge)
 
 
 def castle_simu_errors(primservo_exe, tmp_path, edge, extra=()):

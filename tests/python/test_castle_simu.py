@@ -1,0 +1,75 @@
+"""castle_simu: the tower of ViSP-images/mbt-depth/Castle-simu as a box, its edges' truth from the
+recorded poses, and `primservo-harness castle-edges`, which tracks every edge in view."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from primservo_harness import castle_simu as CS
+from primservo_harness.taskfile import load_task
+
+pytestmark = pytest.mark.skipif(not (CS.FOLDER / "CameraPose").is_dir(),
+                                reason=f"{CS.FOLDER} is missing: install Debian's visp-images-data")
+
+
+def test_the_tower_is_a_box_closed_by_its_top_and_bottom():
+    tower = CS.load_tower()
+    assert tower.corners.shape == (8, 3)
+    assert sorted(tower.faces) == ["bottom", "top", "tower_back", "tower_front", "tower_left", "tower_right"]
+    assert len(tower.edges) == 12
+    assert all(len(tower.faces_of(e)) == 2 for e in tower.edges)
+    # The top is the four corners at the tower's greater height (the model's y is up).
+    assert all(tower.corners[i, 1] == pytest.approx(0.17876) for i in tower.faces["top"])
+
+
+def test_faces_towards_the_camera_in_the_first_frame():
+    """Frame 1 shows the front face (its window), the roof and a sliver of the left face; the
+    right face, the back and the bottom are hidden."""
+    tower, pose = CS.load_tower(), CS.pose(CS.FOLDER, 1)
+    facing = {name for name in tower.faces if tower.faces_camera(pose, name)}
+    assert facing == {"tower_front", "top", "tower_left"}
+
+
+def test_truth_of_an_edge_is_the_line_through_its_projected_corners(tmp_path):
+    tower = CS.load_tower()
+    task, truth = CS.write_edge_task(tower, CS.FOLDER, (1, 2), 1, 40, tmp_path)
+    cam = load_task(task).camera
+    rows = np.loadtxt(truth, delimiter=",", skiprows=1)
+    assert rows[:, 0].tolist() == list(range(1, 41))
+    for frame, rho, theta in rows[[0, 19, 39]]:
+        for p in CS.edge_ends(tower, CS.FOLDER, (1, 2), int(frame)):
+            x, y = (p[0] - cam.u0) / cam.px, (p[1] - cam.v0) / cam.py
+            assert abs(x * np.cos(theta) + y * np.sin(theta) - rho) * cam.px < 1e-6
+
+
+def test_an_edge_of_a_face_seen_edge_on_has_another_edge_beside_it():
+    """Frame 1 sees the left face almost edge-on: its two vertical edges (corners 0-1 and 4-5)
+    lie about 5 px apart; by frame 25 the face has turned to the camera and they are 100 px apart."""
+    tower = CS.load_tower()
+    assert CS.nearest_other_edge_px(tower, CS.FOLDER, (0, 1), 1) < 6
+    assert CS.nearest_other_edge_px(tower, CS.FOLDER, (0, 1), 25) > 100
+    assert CS.nearest_other_edge_px(tower, CS.FOLDER, (1, 2), 1) > 100
+
+
+def test_castle_edges_command_tracks_every_edge_in_view(primservo_exe, tmp_path):
+    out = tmp_path / "edges"
+    res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "castle-edges", "--out", str(out),
+                          "--primservo", str(primservo_exe)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    table = (out / "castle_edges.md").read_text()
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[1:-1]]
+            for line in table.splitlines()[2:]}
+    # The edges whose two faces are not both hidden at some time, over the stretches in view.
+    assert set(rows) == {"0–1", "0–3", "0–5", "1–2", "1–4", "2–3", "3–7", "4–5", "5–7"}
+    # The front face's bottom and right edges (the footage tests): every frame, none over 1 px off.
+    for edge in ("1–2", "2–3"):
+        assert rows[edge][3] == "40/40" and rows[edge][6] == "0", table
+    assert res.stdout.startswith("| edge (corners)")
+
+
+def test_castle_edges_command_refuses_a_folder_without_poses(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "primservo_harness.cli", "castle-edges", "--out", str(tmp_path / "o"),
+                          "--folder", str(tmp_path)], capture_output=True, text=True, timeout=60)
+    assert res.returncode != 0
+    assert "holds no CameraPose/" in res.stderr
