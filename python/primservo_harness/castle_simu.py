@@ -71,8 +71,20 @@ class Tower:
         return float((camera_centre - q.mean(0)) @ normal) > 0
 
 
-def load_tower(folder=FOLDER):
+# The model's corners that the frames disagree with, and where the frames put them: corner 5
+# (the back left top) is at x = -0.043 in the .cao, but the frames' edges through it lie where
+# x = -0.040, as for corner 4 below it (edge 4-5's image edge, found by the gradient along its
+# normal, drifts to 3.5 px off the .cao's line towards corner 5, and lies within 0.25 px of the
+# corrected one: model_offset_px, tests/python/test_castle_simu.py).
+CORNER_FIXES = {5: (0, -0.040)}
+
+
+def load_tower(folder=FOLDER, fixed=True):
+    """The tower; `fixed`: with CORNER_FIXES applied (the frames' geometry)."""
     corners, faces = read_cao_faces(Path(folder) / "Models" / "chateau_parts" / "chateau_tower.cao")
+    if fixed:
+        for corner, (axis, value) in CORNER_FIXES.items():
+            corners[corner, axis] = value
     # The side faces' edges that no other side face shares close the box at its two ends.
     sides = list(faces.values())
     open_edges = [e for e in {tuple(sorted((f[i], f[(i + 1) % 4]))) for f in sides for i in range(4)}
@@ -175,6 +187,33 @@ def nearest_other_edge_px(tower, folder, edge, frame, within_deg=20, min_px=20):
             continue
         nearest = min(nearest, float(np.median([_to_segment(p, c, d) for p in points])))
     return nearest
+
+
+def _bilinear(image, x, y):
+    x0, y0 = int(np.floor(x)), int(np.floor(y))
+    fx, fy = x - x0, y - y0
+    return (image[y0, x0] * (1 - fx) * (1 - fy) + image[y0, x0 + 1] * fx * (1 - fy) +
+            image[y0 + 1, x0] * (1 - fx) * fy + image[y0 + 1, x0 + 1] * fx * fy)
+
+
+def model_offset_px(tower, folder, edge, frame, samples=9, reach_px=6.0):
+    """Where the frame's edge lies across the model's edge: at `samples` points along the part
+    in view, the offset (pixels, along the normal, 0.25 px steps) of the strongest grey-level
+    gradient within `reach_px` (NaN where the gradient is under 5 grey levels a pixel). Reads
+    the frame only: a check of the model against the frames that no tracker takes part in."""
+    import cv2
+    image = cv2.imread(str(Path(folder) / "Images" / f"Image_{frame:04d}.pgm"), cv2.IMREAD_GRAYSCALE).astype(float)
+    a, b = in_image(*edge_ends(tower, folder, edge, frame), margin=reach_px + 2)
+    d = (b - a) / np.linalg.norm(b - a)
+    normal = np.array([-d[1], d[0]])
+    steps = np.arange(-reach_px, reach_px + 1e-9, 0.25)
+    offsets = []
+    for t in np.linspace(0.1, 0.9, samples):
+        p = a + t * (b - a)
+        profile = np.array([_bilinear(image, *(p + k * normal)) for k in steps])
+        gradient = np.abs(np.gradient(profile, 0.25))
+        offsets.append(steps[np.argmax(gradient)] if gradient.max() >= 5 else np.nan)
+    return np.array(offsets)
 
 
 @dataclass

@@ -73,3 +73,20 @@ def test_castle_edges_command_refuses_a_folder_without_poses(tmp_path):
                           "--folder", str(tmp_path)], capture_output=True, text=True, timeout=60)
     assert res.returncode != 0
     assert "holds no CameraPose/" in res.stderr
+
+
+def test_the_frames_put_corner_5_where_corner_4_is_below_it():
+    """The .cao's corner 5 (x = -0.043) is off the frames: along edge 4-5, from corner 4 up to
+    corner 5, the image's edge drifts away from the .cao's line (3-4 px at its upper end on
+    frames 20-30) and lies on the corrected one (x = -0.040) within 0.75 px at every point
+    (the gradient's peak, in 0.25 px steps, on a rendered ramp), as on the edges through the
+    other corners."""
+    fixed, raw = CS.load_tower(), CS.load_tower(fixed=False)
+    assert raw.corners[5, 0] == pytest.approx(-0.043) and fixed.corners[5, 0] == pytest.approx(-0.040)
+    for frame in (20, 25, 30):
+        on_fixed = CS.model_offset_px(fixed, CS.FOLDER, (4, 5), frame)
+        assert np.abs(on_fixed).max() <= 0.75 and abs(np.median(on_fixed)) <= 0.25, on_fixed
+        on_raw = CS.model_offset_px(raw, CS.FOLDER, (4, 5), frame)
+        assert on_raw[-1] >= 3 and np.abs(on_raw[0]) <= 0.5 and np.all(np.diff(on_raw) >= -0.5), on_raw
+    for edge in ((1, 2), (2, 3), (0, 1)):
+        assert np.abs(CS.model_offset_px(fixed, CS.FOLDER, edge, 25)).max() <= 0.5
