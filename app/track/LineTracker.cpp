@@ -290,7 +290,13 @@ class LinesTracker : public PrimitiveTracker {
   /// resampling, which would reach into a square's corners).
   void moveSites(vpMeLine &line, const ImageLine &from, const ImageLine &to) const {
     const double tilt = wrapAngle(to.theta - from.theta);
-    // (i, j) = (v, u) swaps the axes: an angle turns the other way there.
+    // The sites' normals are turned the other way than θ. ViSP's own
+    // convention says the same way (a site searches along (sin α, cos α) in
+    // (i, j), and vpMeLine sets α = atan2(a, b) for its line a i + b j + c = 0,
+    // so α follows θ modulo π), but turned so, over compare-trackers' variants
+    // 1-8 the cylinder lost 16 of its 304 frames and two fresh rows went onto
+    // another object: which sign is right, and why the other tracks better, is
+    // open (README, Notes for those who carry it on).
     const double turn = std::fabs(tilt) < M_PI / 2 ? -tilt : -wrapAngle(tilt - M_PI);
     for (auto &site : line.getMeList()) {
       vpImagePoint p(site.ifloat, site.jfloat);
@@ -299,7 +305,9 @@ class LinesTracker : public PrimitiveTracker {
       site.jfloat = moved[0].get_j();
       site.i = static_cast<int>(std::lround(site.ifloat));
       site.j = static_cast<int>(std::lround(site.jfloat));
-      if (std::fabs(turn) > vpMath::rad(1.0)) site.alpha += turn;
+      // (turnSiteNormal keeps its contrast's sign across ViSP's mask wrap:
+      // Castle-simu's roof edge, nearly horizontal, lost every site without.)
+      if (std::fabs(turn) > vpMath::rad(1.0)) turnSiteNormal(site, turn);
     }
   }
 

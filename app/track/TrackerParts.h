@@ -30,6 +30,16 @@ constexpr double kMinVisibleLinePx = 20;  ///< a shorter visible line is out of 
 void configureMe(vpMe &me, const TrackerSpec &s, double sample_step);
 inline std::string what(const vpException &e) { return e.getStringMessage(); }
 void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites);
+/// Turns a moving-edge site's normal by `turn` (radians). ViSP 3.5.0 picks a
+/// site's mask by its tangent's angle taken in [0°, 180°): turned across that
+/// wrap, the site takes the mask from the other end of the table, whose sign
+/// is the other way, and its contrast would turn over (every site then fails
+/// ViSP's contrast test); its mask sign is flipped then, as vpMeLine does when
+/// it turns its own sites (vpMeLine::updateDelta).
+void turnSiteNormal(vpMeSite &site, double turn);
+/// The angle (degrees, 0-179) by which ViSP 3.5.0 picks the mask of a site
+/// whose normal is at `alpha`: its tangent's, alpha + 90°, modulo 180°.
+int maskAngleDeg(double alpha);
 /// Median of the values (0 for none): the typical fit residual, robust to a few stray sites.
 double median(std::vector<double> values);
 /// median() without the copy: reorders `values`.

@@ -63,6 +63,20 @@ void drawSites(vpImage<vpRGBa> &I, const std::list<vpMeSite> &sites) {
   }
 }
 
+int maskAngleDeg(double alpha) {
+  double tangent = alpha + M_PI / 2;
+  while (tangent < 0) tangent += M_PI;
+  while (tangent > M_PI) tangent -= M_PI;
+  const int degrees = static_cast<int>(std::lround(vpMath::deg(tangent)));
+  return degrees == 180 ? 0 : degrees;
+}
+
+void turnSiteNormal(vpMeSite &site, double turn) {
+  const int before = maskAngleDeg(site.alpha);
+  site.alpha += turn;
+  if (std::abs(maskAngleDeg(site.alpha) - before) > 90) site.mask_sign = -site.mask_sign;
+}
+
 double median(std::vector<double> values) { return medianInPlace(values); }
 
 double medianInPlace(std::vector<double> &values) {

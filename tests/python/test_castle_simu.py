@@ -90,3 +90,15 @@ def test_the_frames_put_corner_5_where_corner_4_is_below_it():
         assert on_raw[-1] >= 3 and np.abs(on_raw[0]) <= 0.5 and np.all(np.diff(on_raw) >= -0.5), on_raw
     for edge in ((1, 2), (2, 3), (0, 1)):
         assert np.abs(CS.model_offset_px(fixed, CS.FOLDER, edge, 25)).max() <= 0.5
+
+
+def test_roof_edge_turning_through_the_horizontal_keeps_its_sites(primservo_exe, tmp_path):
+    """Edge 0-5 (the left face's top against the roof) from frame 25: nearly horizontal, it turns
+    through the angle where ViSP's mask table wraps. Its sites, turned to the prediction across
+    that wrap with their mask sign as it was, all failed ViSP's contrast test at frame 28 ("not
+    enough point") although the line was on the edge to 0.1 px; now frames 25-33 are tracked
+    within 0.5 px and 0.3 deg (measured 0.39 px, 0.26 deg)."""
+    tower = CS.load_tower()
+    run = CS.track_edge(tower, CS.FOLDER, (0, 5), 25, 33, tmp_path, primservo_exe)
+    assert run.tracked.all(), run.tracked
+    assert run.rho_px.max() < 0.5 and run.theta_deg.max() < 0.3, (np.round(run.rho_px, 2), np.round(run.theta_deg, 2))
