@@ -95,6 +95,12 @@ class LinesTracker : public PrimitiveTracker {
       start(I, k, seed.lines[k][0], seed.lines[k][1], "initialisation failed", seed.exact ? 1 : me_.getRange());
     }
     measure(I);
+    // The placed limb's sites may find only a short stretch of it: their fit
+    // is judged as it is on the frames after (a hand-held variant's, 6 sites
+    // over 30 px, was logged 5.2° off). A limb or line seen by the detection is
+    // not: judged at its start, 8 frames of hand-held lines well within 0.2 px
+    // were refused.
+    if (count_ == 2 && seed.placed_line >= 0) judgeAngle(static_cast<size_t>(seed.placed_line));
     // A cylinder's limb placed by the lost cylinder's width (not seen) is found
     // by the first search; found farther from the other limb's angle than a
     // cylinder's limbs converge, it is another edge (a hand-held variant: 18°
@@ -348,29 +354,27 @@ class LinesTracker : public PrimitiveTracker {
     if (residuals_[k] > settings_.max_residual_px)
       throw TrackingLost("line " + std::to_string(k) + ": the edge does not fit a line (median residual " +
                          std::to_string(residuals_[k]) + " px)");
-    // A short stretch of edge with scattered sites does not fix the line's
-    // angle: the fit's standard error σ √(12 / N) / L (N sites over L px, σ
-    // their robust scatter) must stay under kMaxAngleSigmaDeg (a cylinder's
-    // limb with only its end in view, 10 sites over 45 px beside the cap,
-    // tilted 6° off). 1.5°: over the hand-held sequences 1° left three times
-    // as many cylinder frames untracked, 2° let more tilted limbs through.
-    if (k < line_inliers_.size() && line_inliers_[k].size() >= 2) {
-      const auto &points = line_inliers_[k];
-      const ImageLine &line = measurement_.lines[k];
-      const double du = -std::sin(line.theta) / cam_.get_px(), dv = std::cos(line.theta) / cam_.get_py();
-      const double norm = std::hypot(du, dv);
-      double lo = INFINITY, hi = -INFINITY;
-      for (const auto &p : points) {
-        const double t = (p.get_u() * du + p.get_v() * dv) / norm;
-        lo = std::min(lo, t), hi = std::max(hi, t);
-      }
-      const double sigma = std::max(1.4826 * residuals_[k], kMinScatterPx);
-      const double angle_sigma = sigma * std::sqrt(12.0 / points.size()) / std::max(hi - lo, 1.0);
-      if (angle_sigma > vpMath::rad(kMaxAngleSigmaDeg))
-        throw TrackingLost("line " + std::to_string(k) + ": its " + std::to_string(points.size()) + " sites over " +
-                           std::to_string(static_cast<int>(hi - lo)) + " px do not fix its angle (±" +
-                           std::to_string(vpMath::deg(angle_sigma)) + " deg)");
-    }
+    judgeAngle(k);
+  }
+
+  /// A short stretch of edge with scattered sites does not fix the line's
+  /// angle: the fit's standard error σ √(12 / N) / L (N sites over L px, σ
+  /// their robust scatter) must stay under kMaxAngleSigmaDeg (a cylinder's
+  /// limb with only its end in view, 10 sites over 45 px beside the cap,
+  /// tilted 6° off). 1.5°: over the hand-held sequences 1° left three times
+  /// as many cylinder frames untracked, 2° let more tilted limbs through.
+  void judgeAngle(size_t k) const {
+    if (k >= line_inliers_.size() || line_inliers_[k].size() < 2) return;
+    const auto &points = line_inliers_[k];
+    const ImageLine &line = measurement_.lines[k];
+    const auto extent = extentAlong(cam_, line, points);
+    const double span = std::max(vpImagePoint::distance(extent[0], extent[1]), 1.0);
+    const double sigma = std::max(1.4826 * residuals_[k], kMinScatterPx);
+    const double angle_sigma = sigma * std::sqrt(12.0 / points.size()) / span;
+    if (angle_sigma > vpMath::rad(kMaxAngleSigmaDeg))
+      throw TrackingLost("line " + std::to_string(k) + ": its " + std::to_string(points.size()) + " sites over " +
+                         std::to_string(static_cast<int>(span)) + " px do not fix its angle (±" +
+                         std::to_string(vpMath::deg(angle_sigma)) + " deg)");
   }
 
   /// ViSP's lines, then their sites refined to sub-pixel and the lines fitted again.
@@ -444,7 +448,7 @@ class LinesTracker : public PrimitiveTracker {
     // them, turned 2.6-9.5° from the prediction: taken, such lines put
     // hand-held limbs 4-5° off and on the distractor (fresh variants 9-16).
     if (fitted && expected_ && medianDistance(cam_, result, edges, sorted_) > kSupportPx) {
-      const std::array<vpImagePoint, 2> extent{edges.front(), edges.back()};
+      const std::array<vpImagePoint, 2> extent = extentAlong(cam_, result, edges);
       if (auto consensus = bestSupportedLine(cam_, edges, *expected_, kSupportPx, 2.0 * settings_.sample_step, kMinSites);
           consensus && support(cam_, *consensus, edges, kSupportPx) > support(cam_, result, edges, kSupportPx) &&
           support(cam_, *consensus, edges, kSupportPx) >= kMinConsensusFraction * edges.size() &&
@@ -521,7 +525,8 @@ class LinesTracker : public PrimitiveTracker {
   /// blurred shaded limb lies inside it). True when the line was replaced.
   bool placeOnTemplate(const vpImage<unsigned char> &I, size_t k, ImageLine &line) {
     if (inliers_.empty() || !templates_[k]) return false;
-    const auto ends = projectOnLine(cam_, line, inliers_.front(), inliers_.back());
+    const auto extent = extentAlong(cam_, line, inliers_);
+    const auto ends = projectOnLine(cam_, line, extent[0], extent[1]);
     // Motion blur is no longer than the motion over the frame interval (the
     // exposure is at most that long): on a slow real frame a template learnt
     // against another background must not explain the change as 6 px of blur

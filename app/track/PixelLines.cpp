@@ -77,13 +77,36 @@ double medianDistance(const vpCameraParameters &cam, const ImageLine &line, cons
   return medianInPlace(buffer);
 }
 
+namespace {
+
+/// The abscissa of a pixel along a line, in pixels: along its direction
+/// (−sin θ / px, cos θ / py), normalised.
+class Abscissa {
+ public:
+  Abscissa(const vpCameraParameters &cam, const ImageLine &line)
+      : du_(-std::sin(line.theta) / cam.get_px()), dv_(std::cos(line.theta) / cam.get_py()), norm_(std::hypot(du_, dv_)) {}
+  double operator()(const vpImagePoint &p) const { return (p.get_u() * du_ + p.get_v() * dv_) / norm_; }
+
+ private:
+  double du_, dv_, norm_;
+};
+
+}  // namespace
+
+std::array<vpImagePoint, 2> extentAlong(const vpCameraParameters &cam, const ImageLine &line,
+                                        const std::vector<vpImagePoint> &points) {
+  if (points.empty()) return {};
+  const Abscissa along(cam, line);
+  const auto [first, last] = std::minmax_element(points.begin(), points.end(), [&](const vpImagePoint &a, const vpImagePoint &b) {
+    return along(a) < along(b);
+  });
+  return {*first, *last};
+}
+
 PointsOffLine pointsOffLine(const vpCameraParameters &cam, const ImageLine &line, const std::vector<vpImagePoint> &points,
                             double near_px) {
   const LineDistance to(cam, line);
-  // The abscissa along the line in pixels: the direction (−sin θ / px, cos θ / py), normalised.
-  const double du = -std::sin(line.theta) / cam.get_px(), dv = std::cos(line.theta) / cam.get_py();
-  const double norm = std::hypot(du, dv);
-  auto along = [&](const vpImagePoint &p) { return (p.get_u() * du + p.get_v() * dv) / norm; };
+  const Abscissa along(cam, line);
   double lo = INFINITY, hi = -INFINITY;
   for (const auto &p : points)
     if (to(p) <= near_px) lo = std::min(lo, along(p)), hi = std::max(hi, along(p));
@@ -106,7 +129,7 @@ std::optional<ImageLine> bestSupportedLine(const vpCameraParameters &cam, const 
   std::optional<ImageLine> best;
   size_t best_support = 0;
   double best_gap = INFINITY;
-  const std::array<vpImagePoint, 2> ends{points.front(), points.back()};
+  const std::array<vpImagePoint, 2> ends = extentAlong(cam, near, points);
   for (size_t i = 0; i < n; i += stride)
     for (size_t j = i + 1; j < n; j += stride) {
       if (vpImagePoint::distance(points[i], points[j]) < min_pair_px) continue;

@@ -35,6 +35,12 @@ ImageLine lineThrough(const vpCameraParameters &cam, const vpImagePoint &a, cons
 /// Largest distance (pixels) from `from` to `to` at the ends of `segment` projected on `to`.
 double lineGap(const vpCameraParameters &cam, const ImageLine &from, const ImageLine &to,
                const std::array<vpImagePoint, 2> &segment);
+/// The two of `points` first and last along `line`: the points' extent.
+/// ViSP's site lists are not in order along a line (vpMeLine::seekExtremities
+/// in 3.5.0 appends the sites it adds at either end to the list's back), so
+/// the list's first and last sites can be a few pixels apart.
+std::array<vpImagePoint, 2> extentAlong(const vpCameraParameters &cam, const ImageLine &line,
+                                        const std::vector<vpImagePoint> &points);
 /// How many of `points` lie within `near_px` of `line`.
 size_t support(const vpCameraParameters &cam, const ImageLine &line, const std::vector<vpImagePoint> &points,
                double near_px);

@@ -4,9 +4,13 @@
 // limb's angle than a cylinder's limbs converge (LimbPair.h), it is another
 // edge, and the start is refused (LineTracker.cpp, init): on a hand-held
 // variant the placed limb came out 18° off and was tracked 32 px from the limb.
+// Found on too short a stretch of edge to fix its angle, it is judged as any
+// limb is on the frames after (LineTracker.cpp, judgeAngle): a hand-held
+// variant's placed limb, 6 sites over 30 px, was logged 5.2° off.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -34,6 +38,21 @@ vpImage<unsigned char> band(double turn_deg) {
       const double inside = std::clamp(j + 0.5 - 100, 0.0, 1.0) * std::clamp(right - (j - 0.5), 0.0, 1.0);
       I[i][j] = static_cast<unsigned char>(std::lround(50 + 150 * inside));
     }
+  }
+  return I;
+}
+
+/// A bright (200) region on dark (50) right of u = 100, its right side in view
+/// only on rows first_row … last_row (below and above, the region reaches the
+/// image's right border): at u = 160, jagged ±1.5 px in steps of 5 rows (an
+/// edge over texture, its sites scattered about the limb).
+vpImage<unsigned char> bandRightSideOnRows(int first_row, int last_row) {
+  vpImage<unsigned char> I(300, 300, 50);
+  for (unsigned i = 0; i < 300; ++i) {
+    const bool seen = static_cast<int>(i) >= first_row && static_cast<int>(i) <= last_row;
+    const double right = seen ? 160 + ((i / 5) % 2 == 0 ? 1.5 : -1.5) : 400;
+    for (unsigned j = 0; j < 300; ++j)
+      I[i][j] = (j >= 100 && j + 0.5 < right) ? 200 : 50;
   }
   return I;
 }
@@ -67,6 +86,17 @@ TEST(PlacedLimb, FoundWithinTheConvergenceItStarts) {
   EXPECT_EQ(startOn(band(4), seedWithPlacedLimb(1)), "");
   // Two limbs both seen are not judged so (a close tube's limbs may converge more).
   EXPECT_EQ(startOn(band(18), seedWithPlacedLimb(-1)), "");
+}
+
+TEST(PlacedLimb, FoundOnTooShortAStretchToFixItsAngleIsRefused) {
+  const std::string refused = startOn(bandRightSideOnRows(135, 165), seedWithPlacedLimb(1));
+  EXPECT_NE(refused.find("do not fix its angle"), std::string::npos) << "'" << refused << "'";
+}
+
+TEST(PlacedLimb, FoundAlongTheWholeLimbItStartsThoughJagged) {
+  EXPECT_EQ(startOn(bandRightSideOnRows(0, 299), seedWithPlacedLimb(1)), "");
+  // A limb seen (detected) is judged on the frames after, not at its start.
+  EXPECT_EQ(startOn(bandRightSideOnRows(135, 165), seedWithPlacedLimb(-1)), "");
 }
 
 }  // namespace
