@@ -12,8 +12,9 @@ of the recordings).
 
 Per sequence and tracker: frames tracked (of the frames in the sequence), line error
 (|Δρ| in px, |Δθ| in degrees; the worst line of a cylinder) and ellipse centre error (px),
-median and max over the tracked frames, and the tracked frames further from the ground
-truth than ``check.WRONG_OBJECT_PX`` (on another object).
+median and max over the tracked frames, the tracked frames more than ``OFF_PX`` (1 px) off
+the ground truth (line ρ or ellipse centre), and those further from it than
+``check.WRONG_OBJECT_PX`` (on another object).
 """
 from __future__ import annotations
 
@@ -38,6 +39,7 @@ from .runner import HarnessError, find_primservo, run_primservo
 
 REPO = Path(__file__).resolve().parents[2]
 SPECS = Path(__file__).resolve().parent / "specs"
+OFF_PX = 1.0  # a tracked frame this far off (line ρ, ellipse centre) is counted: twice the issue's line accuracy
 VISP_IMAGES = Path("/usr/share/visp-images-data/ViSP-images")
 REAL = [("real-line", "real_line", "line"), ("real-ellipse", "real_ellipse", "ellipse-1"),
         ("real-circle", "real_circle", "mire-2"), ("real-square-edge", "real_square_edge", "mire-2"),
@@ -71,6 +73,7 @@ class Row:
     line_deg: tuple = (np.nan, np.nan)
     centre_px: tuple = (np.nan, np.nan)
     wrong: int = 0
+    off: int = 0  # tracked frames more than OFF_PX off (wrong ones among them)
 
 
 def find_bare(explicit=None):
@@ -187,9 +190,10 @@ def _stats(values):
 def _row_from_errors(seq, tracker, tracked_mask, frames, drho_px, dth_deg, dc_px):
     far = (np.nan_to_num(drho_px) > C.WRONG_OBJECT_PX) | (np.nan_to_num(dth_deg) > C.WRONG_OBJECT_DEG) | \
           (np.nan_to_num(dc_px) > C.WRONG_OBJECT_PX)
+    off = (np.nan_to_num(drho_px) > OFF_PX) | (np.nan_to_num(dc_px) > OFF_PX)
     t = np.asarray(tracked_mask, bool)
     return Row(seq.name, tracker, int(t.sum()), frames, _stats(drho_px[t]), _stats(dth_deg[t]), _stats(dc_px[t]),
-               int((far & t).sum()))
+               int((far & t).sum()), int(((off | far) & t).sum()))
 
 
 @dataclass
@@ -334,9 +338,10 @@ def _pair(stat, digits=2):
 
 def format_markdown(rows):
     """The table, as it goes in the README (errors: median / max over the tracked frames)."""
-    out = ["| sequence | tracker | frames tracked | line Δρ (px) | line Δθ (°) | ellipse centre (px) | on another object |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]
+    out = ["| sequence | tracker | frames tracked | line Δρ (px) | line Δθ (°) | ellipse centre (px) | tracked > 1 px off "
+           "| on another object |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         out.append(f"| {r.sequence} | {r.tracker} | {r.tracked}/{r.frames} | {_pair(r.line_px)} | {_pair(r.line_deg)} | "
-                   f"{_pair(r.centre_px)} | {r.wrong} |")
+                   f"{_pair(r.centre_px)} | {r.off} | {r.wrong} |")
     return "\n".join(out)

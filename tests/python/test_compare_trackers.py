@@ -71,15 +71,20 @@ def test_every_third_frame_both_trackers_read_frames_0_3_6(primservo_exe, bare_e
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["frames"]["step"] == 3
 
 
-def test_rows_count_tracked_frames_and_frames_on_another_object():
-    seq = M.Sequence("s", None, "", None, 5)
-    drho = np.array([0.1, 0.3, 20.0, np.nan, 0.2])
-    row = M._row_from_errors(seq, "t", [1, 1, 1, 0, 1], 5, drho, np.zeros(5), np.full(5, np.nan))
-    assert (row.tracked, row.wrong) == (4, 1)
-    assert row.line_px == (pytest.approx(0.25), 20.0)
+def test_rows_count_tracked_frames_frames_off_and_frames_on_another_object():
+    seq = M.Sequence("s", None, "", None, 6)
+    drho = np.array([0.1, 0.3, 20.0, np.nan, 0.2, 1.5])
+    dth = np.array([0, 0, 0, 0, 6.0, 0])  # frame 4: 0.2 px but 6° off (another object, and so off)
+    row = M._row_from_errors(seq, "t", [1, 1, 1, 0, 1, 1], 6, drho, dth, np.full(6, np.nan))
+    assert (row.tracked, row.off, row.wrong) == (5, 3, 2)
+    assert row.line_px == (pytest.approx(0.3), 20.0)
     table = M.format_markdown([row])
-    assert table.splitlines()[2] == "| s | t | 4/5 | 0.25 / 20.00 | 0.00 / 0.00 | – | 1 |"
-    assert all(line.count("|") == 8 for line in table.splitlines())
+    assert table.splitlines()[2] == "| s | t | 5/6 | 0.30 / 20.00 | 0.00 / 6.00 | – | 3 | 2 |"
+    assert all(line.count("|") == 9 for line in table.splitlines())
+    # An ellipse's centre over 1 px counts as off too; an untracked frame does not.
+    centre = M._row_from_errors(seq, "t", [1, 0, 1, 1, 1, 1], 6, np.full(6, np.nan), np.full(6, np.nan),
+                                np.array([1.2, 3.0, 0.5, 0.1, 9.0, 0.2]))
+    assert (centre.off, centre.wrong) == (2, 1)
 
 
 def test_sequences_are_generated_again_when_their_spec_or_the_harness_changed(tmp_path, monkeypatch):
