@@ -16,6 +16,7 @@
 
 #include "EllipseArcSearch.h"
 #include "ImageGeometry.h"
+#include "PixelLines.h"
 #include "SphereImageFit.h"
 #include "SubpixelEdges.h"
 #include "TrackerParts.h"
@@ -53,6 +54,12 @@ constexpr double kConfidentSiteFraction = 0.5, kConfidentResidualPx = 1.0;
 // through all.
 constexpr int kArcSectors = 8;
 constexpr double kArcSupportPx = 1.0, kArcGainSites = 3, kArcGainFraction = 0.05;
+// withoutStraightRun: edges within kRunPx of one straight line, at least
+// kRunFraction of them (and kMinSites), are an occluder's edge, not the
+// contour's, when the ellipse fitted without them passes more than
+// kRunSagittaPx from the middle of their run (a contour's own arc that
+// straight is flatter than that).
+constexpr double kRunPx = 0.5, kRunFraction = 0.08, kRunSagittaPx = 1.5;
 
 /// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
 struct PixelEllipse {
@@ -594,9 +601,37 @@ class EllipseTracker : public PrimitiveTracker {
     return best;
   }
 
+  /// An occluder across a drawn ellipse whose side has the contour's polarity
+  /// (a dark bar over mire-2's white disc on black) gives the sites that
+  /// search its hidden arc a straight edge, a chord inside the contour. The
+  /// line most of `edges` lie on (within kRunPx) is that chord when it holds
+  /// kRunFraction of them and the ellipse fitted without them passes farther
+  /// than kRunSagittaPx from the middle of their run and holds as many edges
+  /// as the fit through all: those edges leave `edges` and that ellipse is
+  /// returned. Nothing otherwise (edges kept).
+  std::optional<ImageEllipse> withoutStraightRun(std::vector<vpImagePoint> &edges, const ImageEllipse &all) const {
+    const size_t needed = std::max<size_t>(kMinSites, static_cast<size_t>(std::ceil(kRunFraction * edges.size())));
+    if (edges.size() < 4 * kMinSites) return std::nullopt;
+    const auto run = bestSupportedLine(cam_, edges, ImageLine{0, 0}, kRunPx, 4.0, needed);
+    if (!run || support(cam_, *run, edges, kRunPx) < needed) return std::nullopt;
+    const LineDistance to_run(cam_, *run);
+    std::vector<vpImagePoint> on, off;
+    for (const auto &p : edges) (to_run(p) <= kRunPx ? on : off).push_back(p);
+    if (off.size() < 3 * kMinSites) return std::nullopt;
+    const auto without = fitEllipse(off, cam_, EllipseSolver::normal_equations);
+    if (!without || arcSupport(*without, edges) < arcSupport(all, edges)) return std::nullopt;
+    const auto ends = extentAlong(cam_, *run, on);
+    vpImagePoint middle;
+    middle.set_uv(0.5 * (ends[0].get_u() + ends[1].get_u()), 0.5 * (ends[0].get_v() + ends[1].get_v()));
+    if (pixelDistance(toPixels(cam_, *without), middle) <= kRunSagittaPx) return std::nullopt;
+    edges = std::move(off);
+    return without;
+  }
+
   /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
   /// again. Returns whether ViSP's own ellipse strays from the refined one.
-  /// The ellipse through a whole contour's edges (or through all but one arc
+  /// The ellipse through a whole contour's edges (without an occluder's
+  /// straight edge among them: withoutStraightRun; or through all but one arc
   /// of them: fitWithoutOneArc), those beyond 3 robust sigmas (and
   /// kRobustFloorPx) of the fit dropped and the fit made again until the kept
   /// set stays (at most kRobustPasses). An occluder across a drawn ellipse
@@ -607,6 +642,9 @@ class EllipseTracker : public PrimitiveTracker {
   /// its sites: dropping them cost the hand-held sphere 0.3 px on its worst frame.
   std::optional<ImageEllipse> robustWholeFit(std::vector<vpImagePoint> &edges) const {
     auto fitted = fitEllipse(edges, cam_, EllipseSolver::normal_equations);
+    if (fitted) {
+      if (auto without = withoutStraightRun(edges, *fitted)) fitted = without;
+    }
     if (fitted) {
       if (auto without = fitWithoutOneArc(edges, *fitted)) fitted = without;
     }

@@ -260,6 +260,15 @@ def test_real_disc_with_a_notch_is_detected_where_the_disc_is(primservo_exe, tmp
     assert np.hypot(u - 155.2, v - 110.6) < 1.0 and abs(radius - 56.7) < 1.0, (u, v, radius)
 
 
+def paint_bar(image, reference, row, f, cover):
+    """A dark bar (grey 40) over mire-2's disc in frame f, from its right side over `cover` of its width."""
+    import cv2
+    j = row[f]
+    u, v, b = reference["u"][j], reference["v"][j], reference["b"][j]
+    left = int(round(u + b * (1.0 - 2 * cover)))
+    cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), 40, -1)
+
+
 @pytest.mark.issue8_tracker
 @pytest.mark.parametrize("cover", [0.14, 0.25])
 def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path, cover):
@@ -280,20 +289,45 @@ def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path, cover):
     for f in range(1, 61):
         image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
         if f > 20:
-            j = row[f]
-            u, v, b = reference["u"][j], reference["v"][j], reference["b"][j]
-            left = int(round(u + b * (1.0 - 2 * cover * (f - 20) / 40)))  # covers up to `cover` of the width
-            cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), 40, -1)
+            paint_bar(image, reference, row, f, cover * (f - 20) / 40)  # covers up to `cover` of the width
         cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 60)
+    assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
+
+
+def disc_centre_errors(primservo_exe, seq, tmp_path, frames):
+    """`run` real_circle.yaml on seq's frames: every frame tracked; the centre's error (px) per frame."""
     task = REPO / "data" / "tasks" / "real_circle.yaml"
     res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
                            REPO / "data" / "reference" / "real_circle.csv", tol=TOL)
-    assert_every_frame_tracked(res, run_dir, 60)
+    assert_every_frame_tracked(res, run_dir, frames)
     log = L.read_run(run_dir)
     names = tf.load_task(task).feature_names()
     C.with_ground_truth(log, REPO / "data" / "reference" / "real_circle.csv", names)
-    centre_px = C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
-    assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
+    return C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+
+
+@pytest.mark.issue8_tracker
+def test_real_disc_under_an_occluder_held_over_a_quarter_to_a_third(primservo_exe, tmp_path):
+    """The bar slid over a quarter of mire-2's disc by frame 60 and held there, growing to a third
+    of its width by frame 100, while the disc turns: the bar's edge is a chord inside the contour,
+    and the sites searching the hidden arc find it. Fitted through them, one frame in three went
+    7.6-8 px off, logged tracked, and the disc was lost at frame 86 (exit 3); the sites on one
+    straight line are dropped now (EllipseTracker.cpp, withoutStraightRun;
+    tests/cpp/test_ellipse_occluder_chord.cpp)."""
+    import cv2
+    need_visp_images("mire-2")
+    reference = L.read_log_csv(REPO / "data" / "reference" / "real_circle.csv")
+    row = {int(f): j for j, f in enumerate(reference["frame"])}
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in range(1, 101):
+        image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
+        if f > 20:
+            paint_bar(image, reference, row, f, 0.25 * min(f - 20, 40) / 40 + 0.08 * max(f - 60, 0) / 40)
+        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100)
+    assert centre_px[20:].max() < 1.0, np.round(centre_px[20:], 2)  # the frames with the bar
 
 
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
