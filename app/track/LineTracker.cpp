@@ -137,8 +137,14 @@ class LinesTracker : public PrimitiveTracker {
       const bool judge_by_looks = !predicted_in_view && templates_[k].has_value();
       if (!predicted_in_view) {
         segment = projectOnLine(cam_, before.lines[k], a, b);
-        if (!judge_by_looks || !clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin) ||
-            vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
+        const bool in_view = clipToImage(segment[0], segment[1], I.getWidth(), I.getHeight(), kBorderMargin);
+        if (in_view && vpImagePoint::distance(a, b) < kMinVisibleLinePx && vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
+          // In the image, but ViSP's sites have shrunk to a stretch too short
+          // to be a line (a faint edge whose sites were dropped one by one).
+          throw TrackingLost("line " + std::to_string(k) + ": its sites span only " +
+                             std::to_string(static_cast<int>(std::lround(vpImagePoint::distance(a, b)))) + " px (" +
+                             std::to_string(static_cast<int>(kMinVisibleLinePx)) + " at least)");
+        if (!judge_by_looks || !in_view || vpImagePoint::distance(segment[0], segment[1]) < kMinVisibleLinePx)
           throw TrackingLost("line " + std::to_string(k) + ": out of view");
       }
       visible_px_[k] = vpImagePoint::distance(segment[0], segment[1]);

@@ -628,6 +628,47 @@ def test_real_faint_edge_of_a_sheet_on_a_table(primservo_exe, tmp_path, init):
         assert len(detected) == 1 and detected[0].get("faint") is True, detected
 
 
+MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
+
+
+def mbt_line_task(tmp_path, init):
+    """A task of one line on mbt/cube from init points in frame 0 (mbt/cube.xml's camera)."""
+    return tf.write_task({"name": "mbt-line", "camera": MBT_CAMERA, "scene": [{"type": "line", "init": init}],
+                          "desired_features": [0, 0], "desired_depth": 0.5, "control": {"lambda": 0.5, "dt": 0.04}},
+                         tmp_path / "line.yaml")
+
+
+@pytest.mark.issue8_tracker
+def test_real_sheet_left_edge_from_init_points(primservo_exe, tmp_path):
+    """The sheet's left edge, as a user would point at it (no shipped task, no reference made
+    for it before this test): a faint step like its lower edge, the camera moving round the
+    table, a hand passing over the sheet late in the sequence. Every one of the 218 frames is
+    tracked, against a reference the test makes with `reference --edge --faint` (0.40 px and
+    0.34 deg on the worst frame at 67f3302)."""
+    need_visp_images("mbt")
+    task = mbt_line_task(tmp_path, [[151, 230], [251, 418]])
+    frames = realref.read_frames(str(images("cylinder")), 0, 217)
+    realref.make_reference(tf.load_task(task), frames, tmp_path / "ref.csv", edge=True, faint=True)
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", images("cylinder"), tmp_path / "ref.csv",
+                           tol={**TOL, "line_px": 0.75, "line_deg": 0.5}, extra=["--first", "0"])
+    assert_every_frame_tracked(res, run_dir, 218)
+    assert_median_accuracy(run_dir, tmp_path / "ref.csv")
+
+
+@pytest.mark.issue8_tracker
+def test_real_line_whose_sites_shrink_is_lost_for_that_not_out_of_view(primservo_exe, tmp_path):
+    """Init points a little off the cube's bottom edge on mbt/cube, on the table's faint marks
+    beside it: ViSP's sites die one by one and after two frames span 4 px, in the middle of the
+    image. The loss said "out of view"; it says what happened now."""
+    need_visp_images("mbt")
+    task = mbt_line_task(tmp_path, [[400, 352], [445, 319]])
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(images("cylinder")), "--first", "0",
+                           "--last", "3", "--out", str(tmp_path / "run"), "-q"], capture_output=True, text=True)
+    assert proc.returncode == 3, proc.stderr
+    losses = L.read_run(tmp_path / "run").summary["losses"]
+    assert "sites span only" in losses[0]["reason"] and "out of view" not in losses[0]["reason"], losses
+
+
 def test_sheet_reference_is_what_the_maker_makes(tmp_path):
     """data/reference/real_sheet_edge.csv is `primservo-harness reference --edge --faint` of the images."""
     need_visp_images("mbt")
