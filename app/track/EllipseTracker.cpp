@@ -612,6 +612,10 @@ class EllipseTracker : public PrimitiveTracker {
   std::optional<ImageEllipse> withoutStraightRun(std::vector<vpImagePoint> &edges, const ImageEllipse &all) const {
     const size_t needed = std::max<size_t>(kMinSites, static_cast<size_t>(std::ceil(kRunFraction * edges.size())));
     if (edges.size() < 4 * kMinSites) return std::nullopt;
+    // A chord that pulls the fit leaves edges off it (the chord's, or the
+    // arc's it pulled the fit from); a contour that all lies on its fit has
+    // none to look for (and the search below is the costly part).
+    if (edges.size() - arcSupport(all, edges) < needed) return std::nullopt;
     const auto run = bestSupportedLine(cam_, edges, ImageLine{0, 0}, kRunPx, 4.0, needed);
     if (!run || support(cam_, *run, edges, kRunPx) < needed) return std::nullopt;
     const LineDistance to_run(cam_, *run);
