@@ -85,6 +85,22 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
     // camera has moved since: those pixels may now lie on another edge).
     if (!after_loss) {
       for (const auto &q : init->near) hint.near.push_back(pixel(q));
+      // Init points that did not start the tracker (a few pixels off a faint
+      // edge, past the first search's reach) point at the object as near
+      // pixels do (RecordedFrames::initialise): an ellipse's lie on its
+      // contour; a line's or a cylinder's centroid lies on the line or
+      // between the limbs (their ends may lie beyond the edge found).
+      if (!init->points.empty()) {
+        const std::string type = primitiveTypeName(task.scene[p]);
+        if (type == "line" || type == "cylinder") {
+          double u = 0, v = 0;
+          for (const auto &q : init->points) u += q[0], v += q[1];
+          const double n = static_cast<double>(init->points.size());
+          hint.near.push_back(pixel({u / n, v / n}));
+        } else {
+          for (const auto &q : init->points) hint.near.push_back(pixel(q));
+        }
+      }
       // As close as a re-detection's gate (the README's promise): a pixel 37 px
       // from mire-2's square took the box's bottom edge where the square's
       // side it pointed at had no contrast.
@@ -226,7 +242,10 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
     const auto &init = initOf(task_.scene[p]);
     nlohmann::json record;
     std::string description;
-    if (!initialised_ && init && !init->automatic()) {
+    // The task's init points start the trackers on the first frame; when they
+    // did not (a user's points 20-30 px off a faint edge: ViSP's first search
+    // found no site), the next frames detect the primitive near them.
+    if (!initialised_ && init && !init->automatic() && lost_frames_ == 0) {
       seeds_.push_back(seedFromPoints(task_, p, *init, I.getWidth(), I.getHeight()));
       record = pointsRecord(task_.scene[p], *init);
       description = "from the task's init points";
@@ -244,6 +263,10 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
         throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task_.scene[p]) +
                            (redetect ? ": re-detection failed: " : ": automatic detection failed: ") + e.what());
       }
+    }
+    if (!initialised_ && init && !init->automatic() && lost_frames_ > 0) {
+      record["near"] = "init_points";
+      description += " (near the task's init points, which did not start it)";
     }
     record["primitive"] = p;
     record["iteration"] = k;

@@ -656,6 +656,35 @@ def test_real_sheet_left_edge_from_init_points(primservo_exe, tmp_path):
 
 
 @pytest.mark.issue8_tracker
+def test_real_faint_edge_from_init_points_too_far_off_is_detected_near_them(primservo_exe, tmp_path):
+    """The same left edge of the sheet with its second init point 26 px off it (a hurried click):
+    ViSP's first search, 24 px wide, finds no site of the faint edge ("initialisation failed (not
+    enough point)"), and every frame after tried the same points again until exit 3. Frame 1 now
+    detects the line near the points (their centroid, as a `near` pixel), and frames 1-217 are
+    tracked against the reference."""
+    need_visp_images("mbt")
+    task = mbt_line_task(tmp_path, [[150, 232], [280, 418]])
+    reference = tmp_path / "ref.csv"
+    (tmp_path / "ref").mkdir()
+    realref.make_reference(tf.load_task(mbt_line_task(tmp_path / "ref", [[151, 230], [251, 418]])),
+                           realref.read_frames(str(images("cylinder")), 0, 217), reference, edge=True, faint=True)
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(images("cylinder")), "--first", "0",
+                           "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    log = L.read_run(run_dir)
+    detected = log.summary["detected"]
+    assert [d["frame"] for d in detected] == [0, 1] and detected[1]["near"] == "init_points", detected
+    assert [l["frame"] for l in log.summary["losses"]] == [0], log.summary["losses"]
+    tracked = np.asarray(log.col("tracked"), int)
+    assert len(tracked) == 218 and tracked[0] == 0 and np.all(tracked[1:] == 1)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, reference, names)
+    drho, dth = C.line_errors_per_row(log, names)
+    assert np.nanmax(np.abs(drho[1:])) * MBT_CAMERA["px"] < 0.75 and np.degrees(np.nanmax(np.abs(dth[1:]))) < 0.5
+
+
+@pytest.mark.issue8_tracker
 def test_real_line_whose_sites_shrink_is_lost_for_that_not_out_of_view(primservo_exe, tmp_path):
     """Init points a little off the cube's bottom edge on mbt/cube, on the table's faint marks
     beside it: ViSP's sites die one by one and after two frames span 4 px, in the middle of the
