@@ -280,19 +280,25 @@ def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path, cover):
     bar, kept the bar's edges within its robust bound. The contour is now also fitted without
     each arc of up to three eighths of it, and the fit most edges lie on taken
     (EllipseTracker.cpp, fitWithoutOneArc)."""
+    seq = disc_under_bar(tmp_path, 60, lambda f: cover * (f - 20) / 40)  # covers up to `cover` of the width
+    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 60)
+    assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
+
+
+def disc_under_bar(tmp_path, frames, cover_at):
+    """mire-2's frames 1 … frames with the bar painted from frame 21 on, over cover_at(f) of the disc."""
     import cv2
     need_visp_images("mire-2")
     reference = L.read_log_csv(REPO / "data" / "reference" / "real_circle.csv")
     row = {int(f): j for j, f in enumerate(reference["frame"])}
     seq = tmp_path / "seq"
     seq.mkdir()
-    for f in range(1, 61):
+    for f in range(1, frames + 1):
         image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
         if f > 20:
-            paint_bar(image, reference, row, f, cover * (f - 20) / 40)  # covers up to `cover` of the width
+            paint_bar(image, reference, row, f, cover_at(f))
         cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
-    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 60)
-    assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
+    return seq
 
 
 def disc_centre_errors(primservo_exe, seq, tmp_path, frames):
@@ -315,17 +321,7 @@ def test_real_disc_under_an_occluder_held_over_a_quarter_to_a_third(primservo_ex
     7.6-8 px off, logged tracked, and the disc was lost at frame 86 (exit 3); the sites on one
     straight line are dropped now (EllipseTracker.cpp, withoutStraightRun;
     tests/cpp/test_ellipse_occluder_chord.cpp)."""
-    import cv2
-    need_visp_images("mire-2")
-    reference = L.read_log_csv(REPO / "data" / "reference" / "real_circle.csv")
-    row = {int(f): j for j, f in enumerate(reference["frame"])}
-    seq = tmp_path / "seq"
-    seq.mkdir()
-    for f in range(1, 101):
-        image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
-        if f > 20:
-            paint_bar(image, reference, row, f, 0.25 * min(f - 20, 40) / 40 + 0.08 * max(f - 60, 0) / 40)
-        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    seq = disc_under_bar(tmp_path, 100, lambda f: 0.25 * min(f - 20, 40) / 40 + 0.08 * max(f - 60, 0) / 40)
     centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100)
     assert centre_px[20:].max() < 1.0, np.round(centre_px[20:], 2)  # the frames with the bar
 
