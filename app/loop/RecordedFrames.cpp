@@ -162,6 +162,13 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
   return hint;
 }
 
+/// Whether the primitive's detection takes the candidate nearest given
+/// pixels (lines, cylinders, ellipses, spheres; not squares or dots).
+bool detectsNearPixels(const Primitive &p) {
+  const std::string type = primitiveTypeName(p);
+  return type == "line" || type == "cylinder" || type == "ellipse" || type == "sphere";
+}
+
 std::string frameAt(long frame, int iteration) {
   return "frame " + std::to_string(frame) + " (iteration " + std::to_string(iteration) + "): ";
 }
@@ -244,11 +251,26 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
     std::string description;
     // The task's init points start the trackers on the first frame; when they
     // did not (a user's points 20-30 px off a faint edge: ViSP's first search
-    // found no site), the next frames detect the primitive near them.
-    if (!initialised_ && init && !init->automatic() && lost_frames_ == 0) {
+    // found no site), the next frames detect the primitive near them, and
+    // start from the points again when nothing is found there (the first
+    // frame may have been the trouble: blur). Squares and dots, whose
+    // detection does not look near given pixels, start from the points again.
+    const bool from_points = !initialised_ && init && !init->automatic();
+    const bool near_points = from_points && lost_frames_ > 0 && detectsNearPixels(task_.scene[p]);
+    if (from_points && !near_points) {
       seeds_.push_back(seedFromPoints(task_, p, *init, I.getWidth(), I.getHeight()));
       record = pointsRecord(task_.scene[p], *init);
       description = "from the task's init points";
+    } else if (near_points) {
+      try {
+        seeds_.push_back(detector.detect(task_.scene[p], description, record, hintFor(task_, p, session_, I, 0)));
+        record["near"] = "init_points";
+        description += " (near the task's init points, which did not start it)";
+      } catch (const DetectionFailed &e) {
+        seeds_.push_back(seedFromPoints(task_, p, *init, I.getWidth(), I.getHeight()));
+        record = pointsRecord(task_.scene[p], *init);
+        description = std::string("from the task's init points again (nothing detected near them: ") + e.what() + ")";
+      }
     } else {
       try {
         try {
@@ -263,10 +285,6 @@ void RecordedFrames::initialise(const vpImage<unsigned char> &I, int k, bool red
         throw TrackingLost(sceneKey(p) + " " + primitiveTypeName(task_.scene[p]) +
                            (redetect ? ": re-detection failed: " : ": automatic detection failed: ") + e.what());
       }
-    }
-    if (!initialised_ && init && !init->automatic() && lost_frames_ > 0) {
-      record["near"] = "init_points";
-      description += " (near the task's init points, which did not start it)";
     }
     record["primitive"] = p;
     record["iteration"] = k;

@@ -681,6 +681,42 @@ def test_real_faint_edge_from_init_points_too_far_off_is_detected_near_them(prim
 
 
 @pytest.mark.issue8_tracker
+@pytest.mark.parametrize("inside_px", [18, 30])
+def test_real_ellipse_from_init_points_inside_it(primservo_exe, tmp_path, inside_px):
+    """ellipse-1's init points each moved `inside_px` towards their centroid: vpMeEllipse's first
+    search finds no contour. 18 px in, the ellipse is detected near the points in the next frame
+    and tracked to the end within 1 px of the reference; 30 px in, no ellipse lies within the
+    gate (25 px) of them, and every frame starts from the points again until exit 3 (no other
+    contour is taken)."""
+    need_visp_images("ellipse-1")
+    raw = yaml.safe_load((REPO / "data" / "tasks" / "real_ellipse.yaml").read_text())
+    points = np.array(raw["scene"][0]["init"], float)
+    towards = points.mean(axis=0) - points
+    points += inside_px * towards / np.linalg.norm(towards, axis=1, keepdims=True)
+    raw["scene"][0]["init"] = points.tolist()
+    task = tf.write_task(raw, tmp_path / "ellipse.yaml")
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(images("ellipse")), "--out", str(run_dir),
+                           "-q"], capture_output=True, text=True)
+    log = L.read_run(run_dir)
+    detected = log.summary["detected"]
+    if inside_px == 18:
+        assert proc.returncode == 0, proc.stderr
+        assert [d.get("near") for d in detected] == [None, "init_points"], detected
+        tracked = np.asarray(log.col("tracked"), int)
+        first = int(np.argmax(tracked))
+        assert first == 1 and np.all(tracked[first:] == 1), tracked
+        names = tf.load_task(task).feature_names()
+        C.with_ground_truth(log, REPO / "data" / "reference" / "real_ellipse.csv", names)
+        centre_px = C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+        assert np.nanmax(centre_px[first:]) < 1.0, np.round(centre_px, 2)
+    else:
+        assert proc.returncode == 3, proc.stderr
+        assert detected and all(d["mode"] == "points" for d in detected), detected
+        assert not np.any(np.asarray(log.col("tracked"), int)), "a contour away from the points was taken"
+
+
+@pytest.mark.issue8_tracker
 def test_real_line_whose_sites_shrink_is_lost_for_that_not_out_of_view(primservo_exe, tmp_path):
     """Init points a little off the cube's bottom edge on mbt/cube, on the table's faint marks
     beside it: ViSP's sites die one by one and after two frames span 4 px, in the middle of the
