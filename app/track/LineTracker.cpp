@@ -543,8 +543,18 @@ class LinesTracker : public PrimitiveTracker {
                                              pixelDistance(cam_, previous_[k], ends[1])) + kBlurSlackPx);
     const auto matched = matchEdgeTemplate(I, cam_, line, inliers_, *templates_[k], max_blur);
     if (!matched) return false;
-    // The match stays near the sites' fit (it refines it; it does not move to another edge).
-    if (std::max(pixelDistance(cam_, matched->line, ends[0]), pixelDistance(cam_, matched->line, ends[1])) > kMaxTemplateShiftPx)
+    // The match stays near the sites' fit (it refines it; it does not move to
+    // another edge): within kMaxTemplateShiftPx at the middle of the sites'
+    // extent, twice that at its ends. A match may turn the line about its
+    // middle more than it may shift it: where the sites' own fit is the one
+    // turned (fresh variant 14's limb at frame 22: the fit 2.6° off, the match
+    // within 0.3°, 4.15 px apart at one end), a bound at the ends alone
+    // refused the right line.
+    vpImagePoint middle;
+    middle.set_uv(0.5 * (ends[0].get_u() + ends[1].get_u()), 0.5 * (ends[0].get_v() + ends[1].get_v()));
+    if (pixelDistance(cam_, matched->line, middle) > kMaxTemplateShiftPx ||
+        std::max(pixelDistance(cam_, matched->line, ends[0]), pixelDistance(cam_, matched->line, ends[1])) >
+            2 * kMaxTemplateShiftPx)
       return false;
     line = matched->line;
     blur_[k] = matched->blur;

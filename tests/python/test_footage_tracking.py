@@ -597,6 +597,23 @@ def test_sites_with_no_edge_under_them_are_not_the_limb(primservo_exe, tmp_path)
     assert tracked[30] == 1 and tracked[31] == 0, (tracked.get(30), tracked.get(31))
 
 
+@pytest.mark.issue8_tracker
+def test_a_template_match_that_turns_the_sites_fit_back_is_taken(primservo_exe, tmp_path):
+    """Hand-held cylinder variant 14 (compare-trackers' variants 9-16), frame 22: the right limb's
+    sites, blurred and scattered, fit a line 2.6 deg off; its template's match lies within 0.3 deg
+    of the truth but 4.15 px from that fit at one end of the sites, and a match farther than 4 px
+    at an end was refused: the limb was logged 5.3 px off. The match is now bounded by 4 px at
+    the middle of the sites and 8 px at their ends (LineTracker.cpp, placeOnTemplate)."""
+    _, run_dir = check_variant(primservo_exe, tmp_path, "cylinder", 14)
+    log = L.read_run(run_dir)
+    names = tf.load_task(run_dir / "task.yaml").feature_names()
+    C.with_ground_truth(log, tmp_path / "seq" / "ground_truth.csv", names)
+    drho, _ = C.line_errors_per_row(log, names)
+    row = {int(i): j for j, i in enumerate(np.asarray(log.col("iter"), int))}[22]
+    assert log.col("tracked")[row] == 1 and abs(drho[row]) * tf.load_task(run_dir / "task.yaml").camera.px < 1.0, \
+        abs(drho[row]) * tf.load_task(run_dir / "task.yaml").camera.px
+
+
 SHEET_FRAMES = 171  # mbt/cube frames 0-170, those of the reference (data/tasks/real_sheet_edge.yaml)
 
 
