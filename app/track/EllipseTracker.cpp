@@ -15,7 +15,9 @@
 #include <visp3/me/vpMeEllipse.h>
 
 #include "EllipseArcSearch.h"
+#include "HalfContourFit.h"
 #include "ImageGeometry.h"
+#include "PixelEllipses.h"
 #include "PixelLines.h"
 #include "SphereImageFit.h"
 #include "SubpixelEdges.h"
@@ -61,38 +63,6 @@ constexpr double kArcSupportPx = 1.0, kArcGainSites = 3, kArcGainFraction = 0.05
 // straight is flatter than that).
 constexpr double kRunPx = 0.5, kRunFraction = 0.08, kRunSagittaPx = 1.5;
 
-/// An ellipse in pixels: centre, ViSP's moments n_ij (pixels²), and its axes.
-struct PixelEllipse {
-  double u = 0, v = 0, n20 = 0, n11 = 0, n02 = 0;
-  double a = 0, b = 0, ce = 1, se = 0;  ///< semi-axes and the major axis direction
-
-  vpImagePoint at(double t) const {
-    // The parametrisation vpMeEllipse uses for its arcs: angle t from the major axis.
-    const double x = a * std::cos(t), y = b * std::sin(t);
-    vpImagePoint p;
-    p.set_uv(u + ce * x - se * y, v + se * x + ce * y);
-    return p;
-  }
-};
-
-PixelEllipse toPixels(const vpCameraParameters &cam, const ImageEllipse &e) {
-  const double px = cam.get_px(), py = cam.get_py();
-  PixelEllipse p;
-  p.u = cam.get_u0() + px * e.xc;
-  p.v = cam.get_v0() + py * e.yc;
-  p.n20 = e.n20 * px * px;
-  p.n11 = e.n11 * px * py;
-  p.n02 = e.n02 * py * py;
-  // Eigen-decomposition of the moment matrix: n_ij = μ_ij / area, semi-axis = 2 sqrt(eigenvalue).
-  const double half_gap = std::sqrt(std::pow((p.n20 - p.n02) / 2, 2) + p.n11 * p.n11), mean = (p.n20 + p.n02) / 2;
-  const double angle = 0.5 * std::atan2(2 * p.n11, p.n20 - p.n02);
-  p.a = 2 * std::sqrt(std::max(0.0, mean + half_gap));
-  p.b = 2 * std::sqrt(std::max(0.0, mean - half_gap));
-  p.ce = std::cos(angle);
-  p.se = std::sin(angle);
-  return p;
-}
-
 /// How much of the contour is in the image (less the margin): the fraction of
 /// its parameter, over every run in view (a large ellipse cut by a border
 /// shows two arcs, one on each side of the cut).
@@ -124,16 +94,6 @@ VisibleArc visibleArc(const PixelEllipse &e, unsigned width, unsigned height) {
 double shapeGap(const ImageEllipse &a, const ImageEllipse &b) {
   const double scale = std::sqrt(std::fabs(b.n20 * b.n02));
   return std::max({std::fabs(a.n20 / b.n20 - 1), std::fabs(a.n02 / b.n02 - 1), std::fabs(a.n11 - b.n11) / scale});
-}
-
-/// Distance in pixels from p to the ellipse of moments Σ centred at c, to first order.
-double pixelDistance(const PixelEllipse &e, const vpImagePoint &p) {
-  const double du = p.get_u() - e.u, dv = p.get_v() - e.v;
-  const double det = e.n20 * e.n02 - e.n11 * e.n11;
-  if (!(det > 0)) return INFINITY;
-  const double q = (e.n02 * du * du - 2 * e.n11 * du * dv + e.n20 * dv * dv) / det;  // (p − c)ᵀ Σ⁻¹ (p − c), 4 on it
-  if (!(q > 0)) return INFINITY;
-  return std::hypot(du, dv) * std::fabs(1 - 2 / std::sqrt(q));
 }
 
 /// Whether ellipse e lies within `reach_px` of `start` (its centre and each
@@ -260,18 +220,30 @@ class EllipseTracker : public PrimitiveTracker {
     // onto the shading), or when only an arc of a whole ellipse's sites is
     // left (a poorly conditioned fit): the contour is then sampled again.
     const bool one_arc = arc_.whole() && ellipse_->numberOfSignal() < kResampleFraction * ellipse_->getExpectedDensity();
+    // A restart that fails (ViSP's own fit refuses the sites it finds: an
+    // occluder's edges among them) keeps the frame's measurement and the
+    // tracker that made it: mire-2's disc under a bar over 40 % of it was
+    // otherwise lost and re-detected on 15 frames of 40.
     if (!resample && one_arc) {
       // The arc's fit is poorly conditioned (off by a pixel and more): start
       // again from the prediction, with the frame's search range, and measure.
+      const Measured first = measured();
       ++restarts_;
-      RangeFor range(me_, guide.range);
-      startAt(I, predicted, "restart failed", guide.range);
-      measure(I);
+      try {
+        RangeFor range(me_, guide.range);
+        startAt(I, predicted, "restart failed", guide.range);
+        measure(I);
+      } catch (const TrackingLost &) {
+        restore(first);
+      }
     } else if (!resample && strays) {
-      const ImageMeasurement refined = measurement_;
+      const Measured refined = measured();
       ++restarts_;
-      startAt(I, *refined.ellipse, "restart failed", 1);
-      measurement_ = refined;
+      try {
+        startAt(I, *refined.measurement.ellipse, "restart failed", 1);
+      } catch (const TrackingLost &) {
+      }
+      restore(refined);
     }
     if (!resample && arc_.whole() && shapeGap(*measurement_.ellipse, predicted) > kRetryShapeFraction) {
       // Far from the predicted shape: the sites of a faint limb may have
@@ -279,13 +251,17 @@ class EllipseTracker : public PrimitiveTracker {
       // filter would carry its change on into the next prediction). Search
       // again from the prediction; keep what agrees better with it, and let
       // the gate judge that.
-      const ImageMeasurement first = measurement_;
-      const double first_gap = shapeGap(*first.ellipse, predicted);
+      const Measured first = measured();
+      const double first_gap = shapeGap(*first.measurement.ellipse, predicted);
       ++restarts_;
-      RangeFor range(me_, guide.range);
-      startAt(I, predicted, "restart failed", guide.range);
-      measure(I);
-      if (shapeGap(*measurement_.ellipse, predicted) > first_gap) measurement_ = first;
+      try {
+        RangeFor range(me_, guide.range);
+        startAt(I, predicted, "restart failed", guide.range);
+        measure(I);
+        if (shapeGap(*measurement_.ellipse, predicted) > first_gap) restore(first);
+      } catch (const TrackingLost &) {
+        restore(first);
+      }
     }
     if (refusedAfterWideSearch(guide, *measurement_.ellipse)) {
       const ImageMeasurement wide_measurement = measurement_;
@@ -343,16 +319,17 @@ class EllipseTracker : public PrimitiveTracker {
     vpColVector param(5);
     param[0] = p.u, param[1] = p.v, param[2] = p.n20, param[3] = p.n11, param[4] = p.n02;
     const VisibleArc arc = visibleArc(p, I.getWidth(), I.getHeight());
+    auto fresh = newEllipse();
     try {
-      ellipse_ = newEllipse();
-      ellipse_->setInitRange(init_range);
+      fresh->setInitRange(init_range);
       // The whole contour even when part of it is out of view: vpMeEllipse
       // samples only what is in the image, and its arc mode (3.5.0) loses the
       // sites at the ends of the arc.
-      ellipse_->initTracking(I, param);
+      fresh->initTracking(I, param);
     } catch (const vpException &error) {
       throw TrackingLost("ellipse: " + (failure.empty() ? what(error) : failure + " (" + what(error) + ")"));
     }
+    ellipse_ = std::move(fresh);  // a failed start leaves the tracker as it was
     whole_ = arc.whole();
   }
 
@@ -632,8 +609,6 @@ class EllipseTracker : public PrimitiveTracker {
     return without;
   }
 
-  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
-  /// again. Returns whether ViSP's own ellipse strays from the refined one.
   /// The ellipse through a whole contour's edges (without an occluder's
   /// straight edge among them: withoutStraightRun; or through all but one arc
   /// of them: fitWithoutOneArc), those beyond 3 robust sigmas (and
@@ -642,8 +617,11 @@ class EllipseTracker : public PrimitiveTracker {
   /// puts its own straight edge among the sites (mire-2's disc under a dark
   /// bar sliding over a fifth of it: 2.4 px off, frame by frame, while
   /// tracked; over a quarter, 14 px with the robust passes alone, whose first
-  /// fit the bar pulled). Not for a sphere, whose faint shaded limb scatters
-  /// its sites: dropping them cost the hand-held sphere 0.3 px on its worst frame.
+  /// fit the bar pulled). Last, where an occluder leaves only part of the
+  /// contour with edges, an edge the fit bends to reach is dropped
+  /// (withoutUnsupportedEdges). Not for a sphere, whose faint shaded limb
+  /// scatters its sites: dropping them cost the hand-held sphere 0.3 px on its
+  /// worst frame.
   std::optional<ImageEllipse> robustWholeFit(std::vector<vpImagePoint> &edges) const {
     auto fitted = fitEllipse(edges, cam_, EllipseSolver::normal_equations);
     if (fitted) {
@@ -666,9 +644,15 @@ class EllipseTracker : public PrimitiveTracker {
       edges = std::move(kept);
       fitted = refit;
     }
+    if (fitted) {
+      if (auto without = withoutUnsupportedEdges(edges, *fitted, cam_, settings_.ellipse_sample_step, kRobustFloorPx))
+        fitted = without;
+    }
     return fitted;
   }
 
+  /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
+  /// again. Returns whether ViSP's own ellipse strays from the refined one.
   bool measure(const vpImage<unsigned char> &I) {
     const vpImagePoint c = ellipse_->getCenter();
     const vpColVector n = ellipse_->get_nij();
@@ -707,6 +691,14 @@ class EllipseTracker : public PrimitiveTracker {
     const double size_gap = std::fabs((fitted->n20 + fitted->n02) / (tracked.n20 + tracked.n02) - 1);
     return centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction;
   }
+
+  /// A frame's measurement and its residual, kept across a restart.
+  struct Measured {
+    ImageMeasurement measurement;
+    double residual_px;
+  };
+  Measured measured() const { return {measurement_, residual_}; }
+  void restore(const Measured &m) { measurement_ = m.measurement, residual_ = m.residual_px; }
 
   TrackerSpec settings_;
   vpCameraParameters cam_;

@@ -156,14 +156,14 @@ def test_real_sequences_every_third_frame(primservo_exe, tmp_path, kind):
 
 
 @pytest.mark.issue8_tracker
-@pytest.mark.parametrize("kind,step", [("dot", 3), ("dot", 4), ("circle", 4)])
+@pytest.mark.parametrize("kind,step", [("dot", 3), ("dot", 4)])
 def test_real_dot_lost_after_its_start_is_redetected_in_that_frame(primservo_exe, tmp_path, kind, step):
     """mire-2 read every 3rd or 4th frame: the dot moves 24 px between the first two frames
     read, and the first search after a start, knowing nothing of the motion, took in the edges
-    of its square on both sides of it (a fit refused by the gate; at --step 4 the circle's
-    points did not belong to an ellipse). That frame was lost and re-detected on the next. A
-    loss in the first frame after a (re)start is now re-detected in its own frame: every row
-    tracked and within the reference's tolerance, the loss on record (tracking kept fails)."""
+    of its square on both sides of it (a fit refused by the gate). That frame was lost and
+    re-detected on the next. A loss in the first frame after a (re)start is now re-detected in
+    its own frame: every row tracked and within the reference's tolerance, the loss on record
+    (tracking kept fails)."""
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
     task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
@@ -181,6 +181,21 @@ def test_real_dot_lost_after_its_start_is_redetected_in_that_frame(primservo_exe
     assert all(r.passed for r in res if r.name != "tracking kept"), table
     assert not next(r for r in res if r.name == "tracking kept").passed, table
     assert_median_accuracy(run_dir, reference)
+
+
+@pytest.mark.issue8_tracker
+def test_real_circle_whose_restart_fails_keeps_the_frame(primservo_exe, tmp_path):
+    """mire-2's disc read every 4th frame: in frame 5 the first search after the start took in
+    edges of the square round the disc, and the restart of ViSP's tracker that followed threw
+    ("the points do not belong to an ellipse"). The frame was lost and re-detected in it. A
+    restart that fails now keeps the frame's measurement and the tracker that made it: no loss,
+    tracking kept, every row within the reference's tolerance."""
+    need_visp_images("mire-2")
+    reference = REPO / "data" / "reference" / "real_circle.csv"
+    res, run_dir = C.check(REPO / "data" / "tasks" / "real_circle.yaml", None, tmp_path / "run", primservo_exe,
+                           "run", images("circle"), reference, tol=TOL, extra=["--step", "4"])
+    assert_every_frame_tracked(res, run_dir, len(range(0, 501, 4)))
+    assert L.read_run(run_dir).summary["losses"] == []
 
 
 @pytest.mark.issue8_tracker
@@ -260,13 +275,13 @@ def test_real_disc_with_a_notch_is_detected_where_the_disc_is(primservo_exe, tmp
     assert np.hypot(u - 155.2, v - 110.6) < 1.0 and abs(radius - 56.7) < 1.0, (u, v, radius)
 
 
-def paint_bar(image, reference, row, f, cover):
-    """A dark bar (grey 40) over mire-2's disc in frame f, from its right side over `cover` of its width."""
+def paint_bar(image, reference, row, f, cover, grey=40):
+    """A bar (dark: grey 40) over mire-2's disc in frame f, from its right side over `cover` of its width."""
     import cv2
     j = row[f]
     u, v, b = reference["u"][j], reference["v"][j], reference["b"][j]
     left = int(round(u + b * (1.0 - 2 * cover)))
-    cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), 40, -1)
+    cv2.rectangle(image, (left, int(v - 0.6 * b)), (left + 60, int(v + 0.6 * b)), grey, -1)
 
 
 @pytest.mark.issue8_tracker
@@ -285,7 +300,7 @@ def test_real_disc_under_a_sliding_occluder(primservo_exe, tmp_path, cover):
     assert centre_px[20:].max() < 0.5, np.round(centre_px[20:], 2)  # the frames with the bar
 
 
-def disc_under_bar(tmp_path, frames, cover_at):
+def disc_under_bar(tmp_path, frames, cover_at, grey=40):
     """mire-2's frames 1 … frames with the bar painted from frame 21 on, over cover_at(f) of the disc."""
     import cv2
     need_visp_images("mire-2")
@@ -296,21 +311,28 @@ def disc_under_bar(tmp_path, frames, cover_at):
     for f in range(1, frames + 1):
         image = cv2.imread(str(images("circle")) % f, cv2.IMREAD_GRAYSCALE)
         if f > 20:
-            paint_bar(image, reference, row, f, cover_at(f))
+            paint_bar(image, reference, row, f, cover_at(f), grey)
         cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
     return seq
 
 
-def disc_centre_errors(primservo_exe, seq, tmp_path, frames):
-    """`run` real_circle.yaml on seq's frames: every frame tracked; the centre's error (px) per frame."""
+def disc_centre_errors(primservo_exe, seq, tmp_path, frames, every_frame=True):
+    """`run` real_circle.yaml on seq's frames: every frame tracked within the check's 1 px (unless
+    not `every_frame`: then exit 0 and `frames` rows); the centre's error (px) per frame, NaN
+    where untracked."""
     task = REPO / "data" / "tasks" / "real_circle.yaml"
     res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
                            REPO / "data" / "reference" / "real_circle.csv", tol=TOL)
-    assert_every_frame_tracked(res, run_dir, frames)
+    if every_frame:
+        assert_every_frame_tracked(res, run_dir, frames)
     log = L.read_run(run_dir)
+    if not every_frame:
+        exit_status = next(r for r in res if r.name == "primservo exit status")
+        assert exit_status.passed and len(log) == frames, C.format_table(res)
     names = tf.load_task(task).feature_names()
     C.with_ground_truth(log, REPO / "data" / "reference" / "real_circle.csv", names)
-    return C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+    errors = C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+    return np.where(log.col("tracked") == 1, errors, np.nan)
 
 
 @pytest.mark.issue8_tracker
@@ -324,6 +346,33 @@ def test_real_disc_under_an_occluder_held_over_a_quarter_to_a_third(primservo_ex
     seq = disc_under_bar(tmp_path, 100, lambda f: 0.25 * min(f - 20, 40) / 40 + 0.08 * max(f - 60, 0) / 40)
     centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100)
     assert centre_px[20:].max() < 1.0, np.round(centre_px[20:], 2)  # the frames with the bar
+
+
+@pytest.mark.issue8_tracker
+@pytest.mark.parametrize("cover", [0.33, 0.45])
+def test_real_disc_under_a_bright_occluder(primservo_exe, tmp_path, cover):
+    """A bright bar (grey 230, as light as the disc) slid over mire-2's disc by frame 60, up to a
+    third or nearly half of its width, and held there: the disc's hidden arc has no edge, and the
+    bar's own sides, outside the disc, have the contour's polarity. With only part of the contour
+    holding edges, the fit bent to one edge the bar's corner gave in the gap: 5.95 and 5.7 px
+    off on its worst frames, 3 and 4 frames over 1 px, logged tracked. Such an edge is now judged by the fit made without it
+    (HalfContourFit.cpp; tests/cpp/test_half_contour_fit.cpp). Every frame within 1 px."""
+    seq = disc_under_bar(tmp_path, 100, lambda f: cover * min(f - 20, 40) / 40, grey=230)
+    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100)
+    assert centre_px[20:].max() < 1.0, np.round(centre_px[20:], 2)
+
+
+@pytest.mark.issue8_tracker
+def test_real_disc_under_a_dark_occluder_over_two_fifths(primservo_exe, tmp_path):
+    """The dark bar slid over 40 % of mire-2's disc by frame 60 and held there to frame 100. The fit
+    bent to stray edges in the hidden part of the contour (the bar's corners): 2-4 px off on 8
+    frames from frame 59, then 17 and 54 px, logged tracked, and the disc lost at frame 89
+    (exit 3). Now a stray edge in the hidden part is judged by the fit without it
+    (HalfContourFit.cpp), and a restart of ViSP's tracker that fails on the bar's edges keeps the
+    frame's measurement (EllipseTracker.cpp): every frame tracked, within 2 px."""
+    seq = disc_under_bar(tmp_path, 100, lambda f: 0.40 * min(f - 20, 40) / 40)
+    centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100, every_frame=False)
+    assert np.all(np.isfinite(centre_px)) and centre_px.max() < 2.0, np.round(centre_px[20:], 2)
 
 
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
