@@ -220,30 +220,18 @@ class EllipseTracker : public PrimitiveTracker {
     // onto the shading), or when only an arc of a whole ellipse's sites is
     // left (a poorly conditioned fit): the contour is then sampled again.
     const bool one_arc = arc_.whole() && ellipse_->numberOfSignal() < kResampleFraction * ellipse_->getExpectedDensity();
-    // A restart that fails (ViSP's own fit refuses the sites it finds: an
-    // occluder's edges among them) keeps the frame's measurement and the
-    // tracker that made it: mire-2's disc under a bar over 40 % of it was
-    // otherwise lost and re-detected on 15 frames of 40.
     if (!resample && one_arc) {
       // The arc's fit is poorly conditioned (off by a pixel and more): start
       // again from the prediction, with the frame's search range, and measure.
-      const Measured first = measured();
       ++restarts_;
-      try {
-        RangeFor range(me_, guide.range);
-        startAt(I, predicted, "restart failed", guide.range);
-        measure(I);
-      } catch (const TrackingLost &) {
-        restore(first);
-      }
+      RangeFor range(me_, guide.range);
+      startAt(I, predicted, "restart failed", guide.range);
+      measure(I);
     } else if (!resample && strays) {
-      const Measured refined = measured();
+      const ImageMeasurement refined = measurement_;
       ++restarts_;
-      try {
-        startAt(I, *refined.measurement.ellipse, "restart failed", 1);
-      } catch (const TrackingLost &) {
-      }
-      restore(refined);
+      startAt(I, *refined.ellipse, "restart failed", 1);
+      measurement_ = refined;
     }
     if (!resample && arc_.whole() && shapeGap(*measurement_.ellipse, predicted) > kRetryShapeFraction) {
       // Far from the predicted shape: the sites of a faint limb may have
@@ -254,14 +242,10 @@ class EllipseTracker : public PrimitiveTracker {
       const Measured first = measured();
       const double first_gap = shapeGap(*first.measurement.ellipse, predicted);
       ++restarts_;
-      try {
-        RangeFor range(me_, guide.range);
-        startAt(I, predicted, "restart failed", guide.range);
-        measure(I);
-        if (shapeGap(*measurement_.ellipse, predicted) > first_gap) restore(first);
-      } catch (const TrackingLost &) {
-        restore(first);
-      }
+      RangeFor range(me_, guide.range);
+      startAt(I, predicted, "restart failed", guide.range);
+      measure(I);
+      if (shapeGap(*measurement_.ellipse, predicted) > first_gap) restore(first);
     }
     if (refusedAfterWideSearch(guide, *measurement_.ellipse)) {
       const ImageMeasurement wide_measurement = measurement_;
@@ -329,7 +313,7 @@ class EllipseTracker : public PrimitiveTracker {
     } catch (const vpException &error) {
       throw TrackingLost("ellipse: " + (failure.empty() ? what(error) : failure + " (" + what(error) + ")"));
     }
-    ellipse_ = std::move(fresh);  // a failed start leaves the tracker as it was
+    ellipse_ = std::move(fresh);  // a start that fails leaves the tracker before it, not a half-made one
     whole_ = arc.whole();
   }
 
@@ -692,7 +676,7 @@ class EllipseTracker : public PrimitiveTracker {
     return centre_gap > kRestartCentrePx || size_gap > kRestartSizeFraction;
   }
 
-  /// A frame's measurement and its residual, kept across a restart.
+  /// A frame's measurement and its residual, restored after a restart that measured worse.
   struct Measured {
     ImageMeasurement measurement;
     double residual_px;

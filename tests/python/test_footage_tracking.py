@@ -156,14 +156,14 @@ def test_real_sequences_every_third_frame(primservo_exe, tmp_path, kind):
 
 
 @pytest.mark.issue8_tracker
-@pytest.mark.parametrize("kind,step", [("dot", 3), ("dot", 4)])
+@pytest.mark.parametrize("kind,step", [("dot", 3), ("dot", 4), ("circle", 4)])
 def test_real_dot_lost_after_its_start_is_redetected_in_that_frame(primservo_exe, tmp_path, kind, step):
     """mire-2 read every 3rd or 4th frame: the dot moves 24 px between the first two frames
     read, and the first search after a start, knowing nothing of the motion, took in the edges
-    of its square on both sides of it (a fit refused by the gate). That frame was lost and
-    re-detected on the next. A loss in the first frame after a (re)start is now re-detected in
-    its own frame: every row tracked and within the reference's tolerance, the loss on record
-    (tracking kept fails)."""
+    of its square on both sides of it (a fit refused by the gate; at --step 4 the circle's
+    points did not belong to an ellipse). That frame was lost and re-detected on the next. A
+    loss in the first frame after a (re)start is now re-detected in its own frame: every row
+    tracked and within the reference's tolerance, the loss on record (tracking kept fails)."""
     task_name, sub, frames = REAL[kind]
     need_visp_images(sub)
     task = task_with_override(REPO / "data" / "tasks" / f"{task_name}.yaml", tmp_path)
@@ -181,21 +181,6 @@ def test_real_dot_lost_after_its_start_is_redetected_in_that_frame(primservo_exe
     assert all(r.passed for r in res if r.name != "tracking kept"), table
     assert not next(r for r in res if r.name == "tracking kept").passed, table
     assert_median_accuracy(run_dir, reference)
-
-
-@pytest.mark.issue8_tracker
-def test_real_circle_whose_restart_fails_keeps_the_frame(primservo_exe, tmp_path):
-    """mire-2's disc read every 4th frame: in frame 5 the first search after the start took in
-    edges of the square round the disc, and the restart of ViSP's tracker that followed threw
-    ("the points do not belong to an ellipse"). The frame was lost and re-detected in it. A
-    restart that fails now keeps the frame's measurement and the tracker that made it: no loss,
-    tracking kept, every row within the reference's tolerance."""
-    need_visp_images("mire-2")
-    reference = REPO / "data" / "reference" / "real_circle.csv"
-    res, run_dir = C.check(REPO / "data" / "tasks" / "real_circle.yaml", None, tmp_path / "run", primservo_exe,
-                           "run", images("circle"), reference, tol=TOL, extra=["--step", "4"])
-    assert_every_frame_tracked(res, run_dir, len(range(0, 501, 4)))
-    assert L.read_run(run_dir).summary["losses"] == []
 
 
 @pytest.mark.issue8_tracker
@@ -368,8 +353,7 @@ def test_real_disc_under_a_dark_occluder_over_two_fifths(primservo_exe, tmp_path
     bent to stray edges in the hidden part of the contour (the bar's corners): 2-4 px off on 8
     frames from frame 59, then 17 and 54 px, logged tracked, and the disc lost at frame 89
     (exit 3). Now a stray edge in the hidden part is judged by the fit without it
-    (HalfContourFit.cpp), and a restart of ViSP's tracker that fails on the bar's edges keeps the
-    frame's measurement (EllipseTracker.cpp): every frame tracked, within 2 px."""
+    (HalfContourFit.cpp): every frame tracked, within 2 px."""
     seq = disc_under_bar(tmp_path, 100, lambda f: 0.40 * min(f - 20, 40) / 40)
     centre_px = disc_centre_errors(primservo_exe, seq, tmp_path, 100, every_frame=False)
     assert np.all(np.isfinite(centre_px)) and centre_px.max() < 2.0, np.round(centre_px[20:], 2)
