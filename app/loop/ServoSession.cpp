@@ -79,12 +79,14 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
   for (size_t k = 0; k < trackers_.size(); ++k) {
     trackers_[k]->track(I, motion_[k].guide());
     // A measurement far from the prediction is another edge, not fast motion;
-    // unless the tracker knows the primitive's look and this is it: the
-    // prediction overshot (the camera stopped or turned back).
+    // unless the tracker knows the primitive's look and this is it, where the
+    // primitive was: the prediction overshot (the camera stopped or turned
+    // back). Its look alone is not enough: an occluder's side crossing a line,
+    // as bright, took the line 32° round onto it in one frame, logged tracked.
     try {
       motion_[k].gate(trackers_[k]->measurement(), trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker");
     } catch (const TrackingLost &) {
-      if (!trackers_[k]->looksLikeItself(I)) throw;
+      if (!trackers_[k]->looksLikeItself(I) || !motion_[k].acceptsAroundLast(trackers_[k]->measurement())) throw;
     }
   }
   updateFeatures();

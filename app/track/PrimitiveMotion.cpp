@@ -146,15 +146,29 @@ double minorSemiAxis(const ImageEllipse &e) {
 
 void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) const {
   if (!filter_.started()) return;
-  const auto z = flattenMeasurement(alignToReference(m, *predicted()));
-  const auto p = filter_.predicted(), sigma = filter_.predictionSigma();
+  gateAround(filter_.predicted(), *predicted(), m, what, "its prediction");
+}
+
+bool PrimitiveMotion::acceptsAroundLast(const ImageMeasurement &m) const {
+  if (!filter_.started()) return true;
+  try {
+    gateAround(flattenMeasurement(shape_), shape_, m, "", "where it was");
+    return true;
+  } catch (const TrackingLost &) {
+    return false;
+  }
+}
+
+void PrimitiveMotion::gateAround(const std::vector<double> &p, const ImageMeasurement &around,
+                                 const ImageMeasurement &m, const std::string &what, const char *from) const {
+  const auto z = flattenMeasurement(alignToReference(m, around));
+  const auto sigma = filter_.predictionSigma();
   const auto k = kinds(shape_);
   if (z.size() != p.size()) return;
   static const char *names[] = {"rho", "theta", "xc", "yc", "n20", "n11", "n02"};
   const auto last = flattenMeasurement(shape_);  // the last accepted measurement
-  const auto expected = predicted();
-  const double centre_floor = m.ellipse && expected->ellipse
-                                  ? kCentreGateSemiAxes * std::min(minorSemiAxis(*m.ellipse), minorSemiAxis(*expected->ellipse))
+  const double centre_floor = m.ellipse && around.ellipse
+                                  ? kCentreGateSemiAxes * std::min(minorSemiAxis(*m.ellipse), minorSemiAxis(*around.ellipse))
                                   : 0;
   for (size_t i = 0; i < z.size(); ++i) {
     double floor = 0, shown_scale = 1;
@@ -179,8 +193,8 @@ void PrimitiveMotion::gate(const ImageMeasurement &m, const std::string &what) c
     if (!(innovation <= limit)) {
       const char *name = m.lines.empty() ? names[2 + i] : names[i % 2];
       char text[200];
-      std::snprintf(text, sizeof text, "%s: %s is %.3g%s from its prediction (gate %.3g%s): not the tracked object",
-                    what.c_str(), name, innovation * shown_scale, unit, limit * shown_scale, unit);
+      std::snprintf(text, sizeof text, "%s: %s is %.3g%s from %s (gate %.3g%s): not the tracked object", what.c_str(),
+                    name, innovation * shown_scale, unit, from, limit * shown_scale, unit);
       throw TrackingLost(text);
     }
   }

@@ -44,6 +44,10 @@ class PrimitiveMotion {
   void gate(const ImageMeasurement &m, const std::string &what) const;
   /// Whether m passes the gate.
   bool accepts(const ImageMeasurement &m) const;
+  /// Whether m passes the same gate (as wide) around the last accepted
+  /// measurement, where the primitive was: what a prediction that overshot
+  /// (the camera stopped or turned back) leaves.
+  bool acceptsAroundLast(const ImageMeasurement &m) const;
   /// Takes this frame's measurement (aligned to the prediction); returns it aligned.
   ImageMeasurement update(const ImageMeasurement &m);
   /// A frame without a measurement.
@@ -54,6 +58,10 @@ class PrimitiveMotion {
  private:
   enum class Kind { Position, Angle, Moment };
   std::vector<Kind> kinds(const ImageMeasurement &m) const;
+  /// The gate around `p` (the flattened `around`), throwing TrackingLost with
+  /// "… from `from` …".
+  void gateAround(const std::vector<double> &p, const ImageMeasurement &around, const ImageMeasurement &m,
+                  const std::string &what, const char *from) const;
 
   TrackerSpec settings_;
   vpCameraParameters cam_;

@@ -348,6 +348,42 @@ def test_real_disc_under_a_bright_occluder(primservo_exe, tmp_path, cover):
 
 
 @pytest.mark.issue8_tracker
+@pytest.mark.parametrize("grey,width", [(230, 80), (128, 40), (128, 80)])
+def test_real_line_crossed_by_an_occluder_is_not_taken_onto_it(primservo_exe, tmp_path, grey, width):
+    """ViSP-images/line with a vertical bar (as light as the bright side, or mid-grey; 40 or 80 px
+    wide) painted sliding across the edge over frames 5-30 while the camera pans: the bar's
+    sides cross the edge, and one of them has its polarity and contrast. The line's sites
+    shrank to the part beside the bar, the gate refused the bar's side, but the tracker
+    knew the line's look and took the refusal for a prediction that overshot: the line went
+    round onto the bar's side (41°, 200 px off), logged tracked, to the end. Now a look alike
+    forgives a refusal only where the line was (ServoSession::track, acceptsAroundLast): one
+    frame is lost and the line found again; every tracked frame within 1 px and 1.2°."""
+    import cv2
+    need_visp_images("line")
+    reference = L.read_log_csv(REPO / "data" / "reference" / "real_line.csv")
+    row = {int(f): j for j, f in enumerate(reference["frame"])}
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in range(1, 34):
+        image = cv2.imread(str(images("line")) % f, cv2.IMREAD_GRAYSCALE)
+        if 5 <= f <= 30:
+            x = int(round(reference["u"][row[f]] - 80 + 160 * (f - 5) / 25))  # from 80 px left of the line's middle to 80 px right
+            cv2.rectangle(image, (x - width // 2, 0), (x + width // 2, image.shape[0] - 1), grey, -1)
+        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    task = REPO / "data" / "tasks" / "real_line.yaml"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
+                           REPO / "data" / "reference" / "real_line.csv", tol=TOL)
+    log = L.read_run(run_dir)
+    assert next(r for r in res if r.name == "primservo exit status").passed and len(log) == 33, C.format_table(res)
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_line.csv", tf.load_task(task).feature_names())
+    drho, dth = C.line_errors_per_row(log, tf.load_task(task).feature_names())
+    tracked = log.col("tracked") == 1
+    assert tracked.sum() >= 31, log.summary["losses"]
+    assert np.all(drho[tracked] * 600 < 1.0) and np.all(np.degrees(dth[tracked]) < 1.2), \
+        (np.round(drho * 600, 2), np.round(np.degrees(dth), 2))
+
+
+@pytest.mark.issue8_tracker
 def test_real_disc_under_a_dark_occluder_over_two_fifths(primservo_exe, tmp_path):
     """The dark bar slid over 40 % of mire-2's disc by frame 60 and held there to frame 100. The fit
     bent to stray edges in the hidden part of the contour (the bar's corners): 2-4 px off on 8
