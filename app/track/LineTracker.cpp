@@ -50,8 +50,9 @@ constexpr double kMinConsensusFraction = 1.0 / 3;
 // beyond the ends of its sites (continuesPastItsEnd).
 constexpr double kMinBeyondEndFraction = 0.7;
 // A fit is kept while its angle is known within kMaxAngleSigmaDeg (one standard
-// error), its sites' scatter taken as at least kMinScatterPx.
-constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2;
+// error), its sites' scatter taken as at least kMinScatterPx (kMinVispScatterPx for
+// ViSP's own whole-pixel sites).
+constexpr double kMaxAngleSigmaDeg = 1.5, kMinScatterPx = 0.2, kMinVispScatterPx = 0.5;
 // The edge template (LineProfiles.h): a line is placed where its template fits
 // when that is within kMaxTemplateShiftPx of the sites' fit. The template is
 // learnt again on a sharp frame (the line moved less than kSharpMotionPx since
@@ -369,13 +370,31 @@ class LinesTracker : public PrimitiveTracker {
   /// limb with only its end in view, 10 sites over 45 px beside the cap,
   /// tilted 6° off). 1.5°: over the hand-held sequences 1° left three times
   /// as many cylinder frames untracked, 2° let more tilted limbs through.
+  /// Where too few sites refined for a fit of their own the line is ViSP's,
+  /// and it is judged on ViSP's sites, whole pixels, their scatter taken as
+  /// kMinVispScatterPx at least: an occluder crossing ViSP-images/line left
+  /// a fragment of 20 px whose line, 7.5° off, went unjudged and was logged
+  /// tracked.
   void judgeAngle(size_t k) const {
-    if (k >= line_inliers_.size() || line_inliers_[k].size() < 2) return;
-    const auto &points = line_inliers_[k];
+    if (k >= line_inliers_.size()) return;
     const ImageLine &line = measurement_.lines[k];
+    const bool visp_line = line_inliers_[k].size() < kMinSites;
+    std::vector<vpImagePoint> visp_sites;
+    double sigma = std::max(1.4826 * residuals_[k], kMinScatterPx);
+    if (visp_line) {
+      std::vector<double> gaps;
+      const LineDistance to_line(cam_, line);
+      for (const auto &site : lines_[k]->getMeList())
+        if (site.getState() == vpMeSite::NO_SUPPRESSION) {
+          visp_sites.emplace_back(site.ifloat, site.jfloat);
+          gaps.push_back(to_line(visp_sites.back()));
+        }
+      if (!gaps.empty()) sigma = std::max(1.4826 * medianInPlace(gaps), kMinVispScatterPx);
+    }
+    const auto &points = visp_line ? visp_sites : line_inliers_[k];
+    if (points.size() < 2) return;
     const auto extent = extentAlong(cam_, line, points);
     const double span = std::max(vpImagePoint::distance(extent[0], extent[1]), 1.0);
-    const double sigma = std::max(1.4826 * residuals_[k], kMinScatterPx);
     const double angle_sigma = sigma * std::sqrt(12.0 / points.size()) / span;
     if (angle_sigma > vpMath::rad(kMaxAngleSigmaDeg))
       throw TrackingLost("line " + std::to_string(k) + ": its " + std::to_string(points.size()) + " sites over " +

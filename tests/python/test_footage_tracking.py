@@ -348,7 +348,7 @@ def test_real_disc_under_a_bright_occluder(primservo_exe, tmp_path, cover):
 
 
 @pytest.mark.issue8_tracker
-@pytest.mark.parametrize("grey,width", [(230, 80), (128, 40), (128, 80)])
+@pytest.mark.parametrize("grey,width", [(230, 60), (230, 80), (128, 40), (128, 80)])
 def test_real_line_crossed_by_an_occluder_is_not_taken_onto_it(primservo_exe, tmp_path, grey, width):
     """ViSP-images/line with a vertical bar (as light as the bright side, or mid-grey; 40 or 80 px
     wide) painted sliding across the edge over frames 5-30 while the camera pans: the bar's
@@ -357,7 +357,10 @@ def test_real_line_crossed_by_an_occluder_is_not_taken_onto_it(primservo_exe, tm
     knew the line's look and took the refusal for a prediction that overshot: the line went
     round onto the bar's side (41°, 200 px off), logged tracked, to the end. Now a look alike
     forgives a refusal only where the line was (ServoSession::track, acceptsAroundLast): one
-    frame is lost and the line found again; every tracked frame within 1 px and 1.2°."""
+    frame is lost and the line found again; every tracked frame within 1 px and 1.2°. With the
+    light bar 60 px wide the frame before the loss kept a 20 px fragment beside the bar's
+    corner, whose sites did not refine: ViSP's own line, 7.5° and 11.8 px off, went unjudged and
+    was logged tracked; its angle is now judged on ViSP's sites (LineTracker.cpp, judgeAngle)."""
     import cv2
     need_visp_images("line")
     reference = L.read_log_csv(REPO / "data" / "reference" / "real_line.csv")
