@@ -104,5 +104,32 @@ TEST(PrimitiveMotionGate, ASmallEllipseKeepsTheFiltersCentreGate) {
   EXPECT_THROW(motion.gate(scaled(1, 1, 43), "tracker"), TrackingLost);
 }
 
+/// A line moving 20 px a frame to the right (ρ grows), seen for six frames.
+PrimitiveMotion movingLine() {
+  PrimitiveMotion motion(TrackerSpec{}, kCamera, 0.04, false);
+  auto line = [](int k) { return ImageMeasurement{{ImageLine{(20.0 * k) / kCamera.get_px(), 0.0}}, {}, {}}; };
+  motion.restart(line(0));
+  for (int k = 1; k < 6; ++k) motion.update(line(k));
+  return motion;
+}
+
+ImageMeasurement lineAt(double rho_px, double theta_deg) {
+  return {{ImageLine{rho_px / kCamera.get_px(), theta_deg * M_PI / 180}}, {}, {}};
+}
+
+TEST(PrimitiveMotionGate, WhereTheLineWasIsWhatAnOvershootLeaves) {
+  // Last seen at ρ = 100 px, predicted at 120 px. The camera stopped: the
+  // line is still at 100 px, or turned back: at 70 px, refused by the gate
+  // around the prediction but where the line was.
+  const PrimitiveMotion motion = movingLine();
+  EXPECT_TRUE(motion.acceptsAroundLast(lineAt(100, 0)));
+  EXPECT_THROW(motion.gate(lineAt(70, 0), "tracker"), TrackingLost);  // 50 px from the prediction, gate 38 px
+  EXPECT_TRUE(motion.acceptsAroundLast(lineAt(70, 0)));
+  // An occluder's side crossing the line: turned 32° from where the line was
+  // (ServoSession::track forgave that for its look alone), or far from it.
+  EXPECT_FALSE(motion.acceptsAroundLast(lineAt(100, 32)));
+  EXPECT_FALSE(motion.acceptsAroundLast(lineAt(-100, 0)));
+}
+
 }  // namespace
 }  // namespace primservo
