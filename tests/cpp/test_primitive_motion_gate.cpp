@@ -3,7 +3,9 @@
 // blurred frame the filter carries its shape change on, and the true shape
 // of the next frame must not be refused); beyond that, or with the centre
 // far off, the measurement is another object. A centre may move up to the
-// ellipse's smaller semi-axis whatever the filter's uncertainty.
+// ellipse's smaller semi-axis whatever the filter's uncertainty. And the gate
+// around where a line was (acceptsAroundLast), what a refused look-alike must
+// pass to be taken for a prediction that overshot.
 
 #include <gtest/gtest.h>
 
