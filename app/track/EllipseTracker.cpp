@@ -635,6 +635,20 @@ class EllipseTracker : public PrimitiveTracker {
     return fitted;
   }
 
+  /// The ellipse through the edges of a contour the image border cuts: a
+  /// drawn ellipse's without an occluder's straight edge among them, and
+  /// without an edge the fit bends to reach (as robustWholeFit); a sphere's
+  /// as its image.
+  std::optional<ImageEllipse> robustCutFit(std::vector<vpImagePoint> &edges, const ImageEllipse &start) const {
+    auto fitted = fitCut(edges, start);
+    if (!fitted || model_ != EllipseModel::general) return fitted;
+    // (Each rule's own fit is the normal equations'; the cut contour's is fitted again as such.)
+    if (auto without = withoutStraightRun(edges, *fitted)) fitted = fitCut(edges, *without).value_or(*without);
+    if (auto without = withoutUnsupportedEdges(edges, *fitted, cam_, settings_.ellipse_sample_step, kRobustFloorPx))
+      fitted = fitCut(edges, *without).value_or(*without);
+    return fitted;
+  }
+
   /// ViSP's ellipse, then its sites refined to sub-pixel and the ellipse fitted
   /// again. Returns whether ViSP's own ellipse strays from the refined one.
   bool measure(const vpImage<unsigned char> &I) {
@@ -661,7 +675,7 @@ class EllipseTracker : public PrimitiveTracker {
     }
     if (!arc_.whole()) edges = edgesOfCutEllipse(I, tracked, std::move(edges));
     // A whole contour is well conditioned: the normal equations do, cheaper than OpenCV's SVD.
-    const auto fitted = !arc_.whole()                  ? fitCut(edges, tracked)
+    const auto fitted = !arc_.whole()                  ? robustCutFit(edges, tracked)
                         : model_ == EllipseModel::general ? robustWholeFit(edges)
                                                           : fitEllipse(edges, cam_, EllipseSolver::normal_equations);
     const PixelEllipse result = toPixels(cam_, fitted ? *fitted : tracked);

@@ -398,6 +398,40 @@ def test_real_disc_under_a_dark_occluder_over_two_fifths(primservo_exe, tmp_path
     assert np.all(np.isfinite(centre_px)) and centre_px.max() < 2.0, np.round(centre_px[20:], 2)
 
 
+@pytest.mark.issue8_tracker
+def test_real_ellipse_cut_by_the_border_and_an_occluder(primservo_exe, tmp_path):
+    """ViSP-images/ellipse-1 (the ellipse cut by the image border, 73 % of it in view) with a dark
+    bar painted across the image from frame 10, coming down over 35 % of the ellipse's height by
+    frame 30: the bar's lower edge, as dark above as the background, crosses the contour with its
+    polarity. The fit of the cut contour took its edges in: the centre went 9.6-35.7 px off on 5
+    frames, logged tracked. A cut contour's fit now drops an occluder's straight run and the
+    edges it bends to reach, as a whole one's does (EllipseTracker.cpp, robustCutFit): every
+    frame within 2 px."""
+    import cv2
+    need_visp_images("ellipse-1")
+    reference = L.read_log_csv(REPO / "data" / "reference" / "real_ellipse.csv")
+    row = {int(f): j for j, f in enumerate(reference["frame"])}
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in range(1, 51):
+        image = cv2.imread(str(images("ellipse")) % f, cv2.IMREAD_GRAYSCALE)
+        if f >= 10:
+            j = row[f]
+            cover = 0.35 * min(f - 10, 20) / 20
+            top = int(round(reference["v"][j] - max(reference["a"][j], reference["b"][j]) * (1 - 2 * cover)))
+            cv2.rectangle(image, (0, top), (image.shape[1] - 1, top + 40), 30, -1)
+        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), image)
+    task = REPO / "data" / "tasks" / "real_ellipse.yaml"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
+                           REPO / "data" / "reference" / "real_ellipse.csv", tol=TOL)
+    log = L.read_run(run_dir)
+    assert len(log) == 50 and np.all(log.col("tracked") == 1), C.format_table(res)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_ellipse.csv", names)
+    centre_px = C.centre_errors_per_row(log, names) * tf.load_task(task).camera.px
+    assert centre_px.max() < 2.0, np.round(centre_px, 2)
+
+
 def test_real_video_is_read_to_its_end_and_tracked(primservo_exe, tmp_path):
     """ViSP-images/video/cube.mpeg holds frames 0-78 of ViSP-images/cube as an MPEG-1 stream whose
     container announces one frame: `run --images cube.mpeg` read that one and stopped (exit 0,
