@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include <visp3/core/vpImageDraw.h>
@@ -84,6 +85,22 @@ class LinesTracker : public PrimitiveTracker {
   void init(const vpImage<unsigned char> &I, const TrackerSeed &seed) override {
     if (seed.lines.size() != count_)
       throw TrackingLost("expected " + std::to_string(count_) + " seed lines, got " + std::to_string(seed.lines.size()));
+    // A start that fails keeps the look learnt before it: the next
+    // re-detections judge their candidates by it. (A hand-held cylinder
+    // variant re-detected with a limb its start then refused learnt that
+    // frame's look, and the cylinder, found again three frames later, was
+    // refused by it to the end of the re-detection budget.)
+    const auto looks = std::make_tuple(templates_, frames_since_learnt_, learnt_at_);
+    try {
+      startFrom(I, seed);
+    } catch (...) {
+      std::tie(templates_, frames_since_learnt_, learnt_at_) = looks;
+      throw;
+    }
+  }
+
+  /// init's work: the moving edges started on the seed lines, measured and judged.
+  void startFrom(const vpImage<unsigned char> &I, const TrackerSeed &seed) {
     lines_.clear();
     templates_.assign(count_, std::nullopt);
     frames_since_learnt_.assign(count_, 0);

@@ -720,6 +720,27 @@ def test_a_template_match_that_turns_the_sites_fit_back_is_taken(primservo_exe, 
         abs(drho[row]) * tf.load_task(run_dir / "task.yaml").camera.px
 
 
+@pytest.mark.issue8_tracker
+def test_a_start_that_fails_keeps_the_look_learnt_before_it(primservo_exe, tmp_path):
+    """Hand-held cylinder variant 5, leaving the view: lost at frame 18 (ViSP's own line on
+    scattered sites, its angle not fixed), re-detected at frame 22 with a placed limb whose
+    start was then refused (6 sites over 31 px). That start had learnt its frame's look, and at
+    frames 25-28 the cylinder, back in view, was refused by it ("no pair of near-parallel edges
+    that looks like the cylinder") until the re-detection budget ran out (exit 3 at frame 28). A
+    start that fails now keeps the look learnt before it (LineTracker.cpp, init): the cylinder
+    is found again at frame 25 and tracked to the end, within 1 px on the median frame."""
+    res, run_dir = check_variant(primservo_exe, tmp_path, "cylinder", 5)
+    log = L.read_run(run_dir)
+    assert next(r for r in res if r.name == "primservo exit status").passed and len(log) == 38, C.format_table(res)
+    frames = np.asarray(log.col("iter"), int)
+    tracked = log.col("tracked") == 1
+    assert np.all(tracked[frames >= 25]), np.flatnonzero(~tracked)
+    names = tf.load_task(run_dir / "task.yaml").feature_names()
+    C.with_ground_truth(log, tmp_path / "seq" / "ground_truth.csv", names)
+    drho, _ = C.line_errors_per_row(log, names)
+    assert np.median(drho[frames >= 25]) * tf.load_task(run_dir / "task.yaml").camera.px < 1.0
+
+
 SHEET_FRAMES = 171  # mbt/cube frames 0-170, those of the reference (data/tasks/real_sheet_edge.yaml)
 
 
