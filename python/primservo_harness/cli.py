@@ -43,16 +43,20 @@ def _reference(a):
 
 def _compare(a):
     from pathlib import Path
-    from .compare import compare, format_markdown
+    from .compare import compare, format_markdown, output_suffix
     if a.variants < 0:
         raise SystemExit("compare-trackers: --variants must be 0 or more")
     if a.variants_from < 1:
         raise SystemExit("compare-trackers: --variants-from must be 1 or more")
     if a.step < 1:
         raise SystemExit("compare-trackers: --step must be 1 or more")
-    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from, a.step))
+    if not a.resize > 0:
+        raise SystemExit("compare-trackers: --resize must be positive")
+    if a.resize != 1 and a.variants > 0:
+        raise SystemExit("compare-trackers: --resize applies to the real sequences only: not with --variants")
+    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from, a.step, a.resize))
     Path(a.out).mkdir(parents=True, exist_ok=True)
-    (Path(a.out) / ("compare.md" if a.step == 1 else f"compare_step{a.step}.md")).write_text(table + "\n")
+    (Path(a.out) / f"compare{output_suffix(a.step, a.resize)}.md").write_text(table + "\n")
     print(table)
     print("errors: median / max over the tracked frames")
     return 0
@@ -178,6 +182,10 @@ def build_parser():
     m.add_argument("--step", type=int, default=1,
                    help="both trackers read every Nth frame: N times the recordings' image motion (default 1; "
                         "compare.md then goes to OUT/compare_stepN.md)")
+    m.add_argument("--resize", type=float, default=1.0,
+                   help="the real sequences only, every frame resized by this factor (0.5: half size), the camera "
+                        "and init points with it: other image sizes than the recordings' (default 1; the table "
+                        "goes to OUT/compare_sizeK.md)")
     m.set_defaults(func=_compare)
 
     e = sub.add_parser("castle-edges", help="primservo run (defaults) on every edge of Castle-simu's tower, "

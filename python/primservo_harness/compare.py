@@ -307,14 +307,35 @@ def _padded(errors, frames):
                   *(np.concatenate([getattr(errors, f), np.full(pad, np.nan)]) for f in ("rho_px", "theta_deg", "centre_px")))
 
 
-def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, step=1):
+def resized_real(out_dir, scale):
+    """The real sequences present, every frame resized by `scale` into out_dir/size<scale>/
+    (resized.py: the camera and the init points scaled, the reference unchanged)."""
+    from .resized import resize_sequence
+    seqs = []
+    for s in sequences(out_dir, generate_missing=False):
+        if not s.name.startswith("real-"):
+            continue
+        task, images = resize_sequence(s.task, s.images, scale, Path(out_dir) / f"size{scale:g}" / s.name)
+        seqs.append(Sequence(f"{s.name} (at {scale:g}× size)", task, images, s.ground_truth, s.frames, s.step, s.last))
+    return seqs
+
+
+def output_suffix(step=1, scale=1.0):
+    """What a run folder's and a table's name carry for a step and a size: '', '_step3', '_size0.5'."""
+    return (f"_size{scale:g}" if scale != 1 else "") + (f"_step{step}" if step != 1 else "")
+
+
+def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, step=1, scale=1.0):
     """Rows of the comparison on every available sequence, then (variants > 0) one row per
     primitive and tracker over its hand-held variants (numbers first_variant … on: others
-    than those a change was tuned on); every step-th frame read."""
+    than those a change was tuned on); every step-th frame read. With `scale` other than 1,
+    only the real sequences, every frame resized by it (resized_real), and no variants."""
     exe, bare = find_primservo(primservo), find_bare(bare)
+    if scale != 1 and variants > 0:
+        raise HarnessError("--resize applies to the real sequences only: not with --variants")
     rows = []
-    runs = Path(out_dir) / ("runs" if step == 1 else f"runs_step{step}")
-    for seq in every(sequences(out_dir), step):
+    runs = Path(out_dir) / f"runs{output_suffix(step, scale)}"
+    for seq in every(sequences(out_dir) if scale == 1 else resized_real(out_dir, scale), step):
         rows.append(primservo_row(seq, exe, runs / seq.name))
         rows.append(bare_row(seq, bare))
     if variants > 0:
