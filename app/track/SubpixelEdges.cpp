@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 #include <visp3/core/vpPixelMeterConversion.h>
@@ -159,6 +160,43 @@ std::optional<ImageLine> fitLine(const std::vector<vpImagePoint> &points, const 
     ImageLine without;
     if (!fit(others, without) || residual(without, worst) <= limitOf(without, others, kLeaveOneOutFloorPx / cam.get_px()))
       break;
+    keep = std::move(others);
+    line = without;
+  }
+  // A stretch at an end beyond a gap along the line (the sites between found
+  // no edge: the edge ended there) that lies off the others' fit is on
+  // something else, however few its points and whichever way they lean: two
+  // edge points 15 px past a square's corner, on the background's edge, hid
+  // each other from the end site's test above and turned the fit 2-4° (mire-2
+  // at half size). Judged at each end, up to a quarter of the points, on a
+  // line of kDetachedOthers others at least.
+  constexpr size_t kDetachedOthers = 6;
+  constexpr double kDetachedGapSpacings = 2.5;  // a gap this many times the median spacing along the line
+  constexpr double kDetachedFloorPx = 1.5;      // and the stretch this far off the others' fit at least
+  for (int end = 0; end < 2; ++end) {
+    const double along_u = -std::sin(line.theta), along_v = std::cos(line.theta);
+    std::vector<std::pair<double, size_t>> order;  // abscissa along the line, point
+    for (size_t k = 0; k < xy.size(); ++k)
+      if (keep[k]) order.emplace_back(xy[k][0] * along_u + xy[k][1] * along_v, k);
+    if (order.size() < kDetachedOthers + 1) break;
+    std::sort(order.begin(), order.end());
+    if (end == 1) std::reverse(order.begin(), order.end());
+    std::vector<double> spacings;
+    for (size_t i = 1; i < order.size(); ++i) spacings.push_back(std::fabs(order[i].first - order[i - 1].first));
+    const double spacing = median(spacings);
+    // The widest gap within the end's quarter.
+    size_t group = 0;
+    double widest = 0;
+    for (size_t g = 1; 4 * g <= order.size() && order.size() - g >= kDetachedOthers; ++g)
+      if (spacings[g - 1] > widest) widest = spacings[g - 1], group = g;
+    if (group == 0 || !(widest > kDetachedGapSpacings * spacing)) continue;
+    std::vector<bool> others = keep;
+    for (size_t i = 0; i < group; ++i) others[order[i].second] = false;
+    ImageLine without;
+    if (!fit(others, without)) continue;
+    std::vector<double> off;
+    for (size_t i = 0; i < group; ++i) off.push_back(residual(without, order[i].second));
+    if (median(off) <= limitOf(without, others, kDetachedFloorPx / cam.get_px())) continue;
     keep = std::move(others);
     line = without;
   }

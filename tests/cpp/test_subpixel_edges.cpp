@@ -242,5 +242,59 @@ TEST(SubpixelEdges, LineFitKeepsTheEndsOfAnEdgeThatLieOnIt) {
   EXPECT_GT(std::fabs(std::remainder(with_end->theta, M_PI) - all), 1e-4);  // it moved the fit: it was kept
 }
 
+/// The normal (degrees, modulo 180) of the total least squares line through all of `points`.
+double everyPointNormalDeg(const std::vector<vpImagePoint> &points) {
+  double mu = 0, mv = 0;
+  for (const auto &p : points) mu += p.get_u() / points.size(), mv += p.get_v() / points.size();
+  double suu = 0, suv = 0, svv = 0;
+  for (const auto &p : points) {
+    const double du = p.get_u() - mu, dv = p.get_v() - mv;
+    suu += du * du, suv += du * dv, svv += dv * dv;
+  }
+  return vpMath::deg(std::remainder(0.5 * std::atan2(2 * suv, suu - svv) + M_PI / 2, M_PI));
+}
+
+std::vector<vpImagePoint> pixels(const std::vector<std::pair<double, double>> &uv) {
+  std::vector<vpImagePoint> points;
+  for (auto [u, v] : uv) {
+    vpImagePoint p;
+    p.set_uv(u, v);
+    points.push_back(p);
+  }
+  return points;
+}
+
+TEST(SubpixelEdges, LineFitDropsAStretchPastAGapThatLiesOffTheOthers) {
+  // mire-2 at half size (192 x 144), frame 238: the square's left side (nine
+  // refined sites) and, 16 px past its top corner, two on the background's
+  // edge above it. Each hides the other from the end site's test (and the
+  // line has too few sites for it); fitted with them, the side turned 1.9°.
+  const auto side = pixels({{19.5, 96.0}, {20.4, 91.1}, {21.4, 86.3}, {22.3, 83.0}, {23.2, 78.0}, {24.3, 72.6},
+                            {25.2, 68.0}, {26.1, 63.8}, {27.3, 59.6}});
+  auto sites = side;
+  for (const auto &p : pixels({{32.4, 44.4}, {33.3, 39.5}})) sites.push_back(p);
+  ASSERT_GT(std::fabs(everyPointNormalDeg(sites) - everyPointNormalDeg(side)), 1.5);
+  const auto line = fitLine(sites, kPixels, ImageLine{0, vpMath::rad(-168)});
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(normalDeg(*line), everyPointNormalDeg(side), 1e-6);
+}
+
+TEST(SubpixelEdges, LineFitKeepsAStretchPastAGapThatLiesOnTheLine) {
+  // A line seen on either side of an occluder: twelve sites, then 20 px with
+  // none, then four more, all within 0.2 px of it. None is dropped.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 0.2);
+  std::vector<vpImagePoint> sites;
+  for (int k = 0; k < 16; ++k) {
+    const double v = 20 + 5 * k + (k >= 12 ? 20 : 0);
+    vpImagePoint p;
+    p.set_uv(100 + 0.2 * v + noise(rng), v);
+    sites.push_back(p);
+  }
+  const auto line = fitLine(sites, kPixels, ImageLine{90, 0});
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(normalDeg(*line), everyPointNormalDeg(sites), 1e-6);
+}
+
 }  // namespace
 }  // namespace primservo

@@ -728,17 +728,51 @@ def test_a_start_that_fails_keeps_the_look_learnt_before_it(primservo_exe, tmp_p
     frames 25-28 the cylinder, back in view, was refused by it ("no pair of near-parallel edges
     that looks like the cylinder") until the re-detection budget ran out (exit 3 at frame 28). A
     start that fails now keeps the look learnt before it (LineTracker.cpp, init): the cylinder
-    is found again at frame 25 and tracked to the end, within 1 px on the median frame."""
+    is found again at frame 25 and tracked, within 1 px on the median frame, until its last
+    frame: there the limb leaving the view has 9 sites over 63 px that do not fix its angle,
+    and it is lost (logged 4.9 px and 3.1° off until the line fit judged a stretch past a gap
+    as a whole, SubpixelEdges.cpp); the run then ends lost."""
     res, run_dir = check_variant(primservo_exe, tmp_path, "cylinder", 5)
     log = L.read_run(run_dir)
-    assert next(r for r in res if r.name == "primservo exit status").passed and len(log) == 38, C.format_table(res)
+    assert len(log) == 38, C.format_table(res)
+    assert {"frame": 25, "iteration": 25} in log.summary["reinitialised_frames"], log.summary["reinitialised_frames"]
     frames = np.asarray(log.col("iter"), int)
     tracked = log.col("tracked") == 1
-    assert np.all(tracked[frames >= 25]), np.flatnonzero(~tracked)
+    assert np.all(tracked[(frames >= 25) & (frames <= 36)]), np.flatnonzero(~tracked)
+    assert next(r for r in res if r.name == "tracked on the wrong object").passed, C.format_table(res)
     names = tf.load_task(run_dir / "task.yaml").feature_names()
     C.with_ground_truth(log, tmp_path / "seq" / "ground_truth.csv", names)
     drho, _ = C.line_errors_per_row(log, names)
-    assert np.median(drho[frames >= 25]) * tf.load_task(run_dir / "task.yaml").camera.px < 1.0
+    assert np.nanmedian(drho[(frames >= 25) & tracked]) * tf.load_task(run_dir / "task.yaml").camera.px < 1.0
+
+
+@pytest.mark.issue8_tracker
+def test_real_square_edge_at_half_size_is_not_turned_onto_the_background(primservo_exe, tmp_path):
+    """mire-2 at half size (192 x 144: `compare-trackers --resize 0.5`), the square's left side
+    from its init points: the side is 40-45 px long, 8-11 sites. Over frames 237-241 two or
+    three edge points past its top corner, on the background's edge 15 px beyond a gap, turned
+    it 2-6° (3 px), logged tracked: each hid the others from the line fit's end-site test.
+    A stretch past a gap is now judged as a whole (SubpixelEdges.cpp, fitLine;
+    tests/cpp/test_subpixel_edges.cpp). Every frame to 242 tracked (the side is lost at 243, its
+    sites too few for its angle, and not found again: the detection's Hough vote of 40 px is
+    about the side's whole length there); frames 230-242 within 0.5 px and 0.5°. Over frames
+    178-200 the side is still up to 2.4° off: its sites run on, without a gap, onto the box's
+    edge in line above it, of the other contrast sign (README, Notes for those who carry it on)."""
+    from primservo_harness.resized import resize_sequence
+    need_visp_images("mire-2")
+    task, half = resize_sequence(REPO / "data" / "tasks" / "real_square_edge.yaml", images("square_edge"), 0.5,
+                                 tmp_path / "half")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", half,
+                           REPO / "data" / "reference" / "real_square_edge.csv", tol=TOL, extra=["--last", "242"])
+    log = L.read_run(run_dir)
+    assert next(r for r in res if r.name == "primservo exit status").passed, C.format_table(res)
+    assert len(log) == 242 and np.all(log.col("tracked") == 1), log.summary["losses"]
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_square_edge.csv", names)
+    drho, dth = C.line_errors_per_row(log, names)
+    late = slice(229, 242)  # frames 230-242
+    assert np.max(drho[late]) * tf.load_task(task).camera.px < 0.5 and np.degrees(np.max(dth[late])) < 0.5, \
+        (np.round(drho[late] * tf.load_task(task).camera.px, 2), np.round(np.degrees(dth[late]), 2))
 
 
 SHEET_FRAMES = 171  # mbt/cube frames 0-170, those of the reference (data/tasks/real_sheet_edge.yaml)
