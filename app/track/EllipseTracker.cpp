@@ -62,6 +62,11 @@ constexpr double kArcSupportPx = 1.0, kArcGainSites = 3, kArcGainFraction = 0.05
 // kRunSagittaPx from the middle of their run (a contour's own arc that
 // straight is flatter than that).
 constexpr double kRunPx = 0.5, kRunFraction = 0.08, kRunSagittaPx = 1.5;
+// Sites closer than this along the contour read much the same pixels: a
+// small ellipse's contour holds no more sites than its length over this
+// (judge's expected count). mire-2's dot, 50 px round, was expected to hold
+// 60, one per sample, and at a third of its contrast lost with 15.
+constexpr double kMinSiteSpacingPx = 2;
 
 /// How much of the contour is in the image (less the margin): the fraction of
 /// its parameter, over every run in view (a large ellipse cut by a border
@@ -263,7 +268,7 @@ class EllipseTracker : public PrimitiveTracker {
       // Otherwise the wide fit is reported, and the gate refuses it.
       if (!holds) measurement_ = wide_measurement, residual_ = wide.residual_px;
     }
-    judge(ellipse_->numberOfSignal(), arc_.fraction * 360.0 / settings_.ellipse_sample_step);
+    judge(ellipse_->numberOfSignal(), expectedSites(*measurement_.ellipse, 360.0 / settings_.ellipse_sample_step));
   }
 
   ImageMeasurement measurement() const override { return measurement_; }
@@ -462,7 +467,16 @@ class EllipseTracker : public PrimitiveTracker {
     arc_sites_ = std::move(fit.found.sites);
     short_arc_ = true;
     whole_ = false;  // the next frame with enough contour in view starts ViSP's tracker again
-    judge(static_cast<unsigned>(arc_sites_.size()), arc_.fraction * fit.samples);
+    judge(static_cast<unsigned>(arc_sites_.size()), expectedSites(*measurement_.ellipse, static_cast<double>(fit.samples)));
+  }
+
+  /// How many sites the part of e in view holds, sampled `samples` times
+  /// round: no more than its length over kMinSiteSpacingPx.
+  double expectedSites(const ImageEllipse &e, double samples) const {
+    const PixelEllipse p = toPixels(cam_, e);
+    // Ramanujan's perimeter of an ellipse of semi-axes a and b.
+    const double perimeter = M_PI * (3 * (p.a + p.b) - std::sqrt((3 * p.a + p.b) * (p.a + 3 * p.b)));
+    return arc_.fraction * std::min(samples, perimeter / kMinSiteSpacingPx);
   }
 
   struct ArcFit {

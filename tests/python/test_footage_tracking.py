@@ -747,6 +747,28 @@ def test_a_start_that_fails_keeps_the_look_learnt_before_it(primservo_exe, tmp_p
 
 
 @pytest.mark.issue8_tracker
+def test_real_dot_at_a_third_of_its_contrast_is_tracked_on_every_frame(primservo_exe, tmp_path):
+    """mire-2's dot (about 50 px round), frames 1-60 with their contrast divided by three and
+    noise σ = 3 added (a dim scene): fewer of its sites pass ViSP's threshold. The dot's
+    contour was expected to hold 60 sites, one per 6° sample, and with 15 it was lost at frame
+    3; a contour holds one site per 2 px of its length at most (EllipseTracker.cpp,
+    expectedSites). Every frame tracked, the centre within 1 px of the reference."""
+    import cv2
+    need_visp_images("mire-2")
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    rng = np.random.default_rng(1)
+    for f in range(1, 61):
+        image = cv2.imread(str(images("dot")) % f, cv2.IMREAD_GRAYSCALE).astype(float)
+        dim = np.clip(80 + image / 3 + rng.normal(0, 3, image.shape), 0, 255)
+        cv2.imwrite(str(seq / f"image.{f:04d}.pgm"), dim.astype(np.uint8))
+    task = REPO / "data" / "tasks" / "real_dot.yaml"
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", seq / "image.%04d.pgm",
+                           REPO / "data" / "reference" / "real_dot.csv", tol=TOL)
+    assert_every_frame_tracked(res, run_dir, 60)
+
+
+@pytest.mark.issue8_tracker
 def test_real_square_edge_at_half_size_is_not_turned_onto_the_background(primservo_exe, tmp_path):
     """mire-2 at half size (192 x 144: `compare-trackers --resize 0.5`), the square's left side
     from its init points: the side is 40-45 px long, 8-11 sites. Over frames 237-241 two or
