@@ -112,7 +112,21 @@ class LinesTracker : public PrimitiveTracker {
       // A seed from the geometry is exact; one from a person or a detection may be a few pixels off.
       start(I, k, seed.lines[k][0], seed.lines[k][1], "initialisation failed", seed.exact ? 1 : me_.getRange());
     }
-    measure(I);
+    // The seed says where the line is: sites split between it and another
+    // edge within the first search keep the line where the seed put it, as
+    // on a tracked frame around the prediction (measureLine). On mbt/cube at
+    // half size the sheet's faint edge, given by points on it, had half its
+    // sites on the cube's base edge beside it, and the fit between them lay
+    // 9.9 px and 8° off.
+    measurement_.lines.resize(lines_.size());
+    residuals_.resize(lines_.size());
+    for (size_t k = 0; k < count_; ++k) {
+      expected_ = lineThrough(cam_, seed.lines[k][0], seed.lines[k][1]);
+      measureLine(I, k);
+      expected_.reset();
+      learnTemplate(I, k);
+      followMeasurement(k);
+    }
     // The placed limb's sites may find only a short stretch of it: their fit
     // is judged as it is on the frames after (a hand-held variant's, 6 sites
     // over 30 px, was logged 5.2° off). A limb or line seen by the detection is

@@ -824,6 +824,34 @@ def test_real_faint_edge_of_a_sheet_on_a_table(primservo_exe, tmp_path, init):
         assert len(detected) == 1 and detected[0].get("faint") is True, detected
 
 
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_at_half_size_starts_on_the_sheet(primservo_exe, tmp_path):
+    """mbt/cube at half size (320 x 240: `compare-trackers --resize 0.5`), the sheet's faint
+    lower edge from its init points: the first search, 10 px each way, reaches the cube's base
+    edge beside it, and half the sites went there; the fit between the two was logged 9.9 px
+    and 8° off on frame 0, and the line lost at frame 1 and never found. The seed now says where
+    the line is, as the prediction does on the frames after (LineTracker.cpp, startFrom): the
+    sites split between two edges keep the line near it. Frames 0-110 tracked, the first within
+    0.5 px and 1°, every one within 1.5 px (its angle within 3.5°: a faint paper edge at half
+    size; lost at frame 111, 7 sites over 30 px)."""
+    from primservo_harness.resized import resize_sequence
+    need_visp_images("mbt")
+    reference = REPO / "data" / "reference" / "real_sheet_edge.csv"
+    task, half = resize_sequence(REPO / "data" / "tasks" / "real_sheet_edge.yaml", images("cylinder"), 0.5,
+                                 tmp_path / "half")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", half, reference, tol=TOL,
+                           extra=["--first", "0", "--last", "110"])
+    log = L.read_run(run_dir)
+    assert next(r for r in res if r.name == "primservo exit status").passed, C.format_table(res)
+    assert len(log) == 111 and np.all(log.col("tracked") == 1), log.summary["losses"]
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, reference, names)
+    drho, dth = C.line_errors_per_row(log, names)
+    px = tf.load_task(task).camera.px
+    assert drho[0] * px < 0.5 and np.degrees(dth[0]) < 1.0, (drho[0] * px, np.degrees(dth[0]))
+    assert np.max(drho) * px < 1.5 and np.degrees(np.max(dth)) < 3.5, (np.max(drho) * px, np.degrees(np.max(dth)))
+
+
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
 
 
