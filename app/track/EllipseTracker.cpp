@@ -64,7 +64,7 @@ constexpr double kArcSupportPx = 1.0, kArcGainSites = 3, kArcGainFraction = 0.05
 constexpr double kRunPx = 0.5, kRunFraction = 0.08, kRunSagittaPx = 1.5;
 // Sites closer than this along the contour read much the same pixels: a
 // small ellipse's contour holds no more sites than its length over this
-// (judge's expected count). mire-2's dot, 50 px round, was expected to hold
+// (judge's expected count). mire-2's dot, its contour 50 px long, was expected to hold
 // 60, one per sample, and at a third of its contrast lost with 15.
 constexpr double kMinSiteSpacingPx = 2;
 

@@ -748,7 +748,7 @@ def test_a_start_that_fails_keeps_the_look_learnt_before_it(primservo_exe, tmp_p
 
 @pytest.mark.issue8_tracker
 def test_real_dot_at_a_third_of_its_contrast_is_tracked_on_every_frame(primservo_exe, tmp_path):
-    """mire-2's dot (about 50 px round), frames 1-60 with their contrast divided by three and
+    """mire-2's dot (its contour about 50 px long), frames 1-60 with their contrast divided by three and
     noise σ = 3 added (a dim scene): fewer of its sites pass ViSP's threshold. The dot's
     contour was expected to hold 60 sites, one per 6° sample, and with 15 it was lost at frame
     3; a contour holds one site per 2 px of its length at most (EllipseTracker.cpp,
