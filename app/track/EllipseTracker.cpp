@@ -622,10 +622,17 @@ class EllipseTracker : public PrimitiveTracker {
   /// worst frame.
   std::optional<ImageEllipse> robustWholeFit(std::vector<vpImagePoint> &edges) const {
     auto fitted = fitEllipse(edges, cam_, EllipseSolver::normal_equations);
-    if (fitted) {
+    // Not on a small ellipse (a dot, fitted so at its start): there an
+    // eighth of the contour is a few pixels, its edges' scatter a large part
+    // of its size, and a fit without three eighths of it is free to stretch.
+    // mire-2's dot at 1.5 times its size (33 edges, semi-axes 15 and 12 px):
+    // such a fit held three edges more within 1 px, 26 px long, and the dot
+    // was logged 4.7 px off, then lost.
+    const bool small = fitted && minorSemiAxisPx(*fitted) < kSmallEllipsePx;
+    if (fitted && !small) {
       if (auto without = withoutStraightRun(edges, *fitted)) fitted = without;
     }
-    if (fitted) {
+    if (fitted && !small) {
       if (auto without = fitWithoutOneArc(edges, *fitted)) fitted = without;
     }
     for (int pass = 0; pass < kRobustPasses && fitted; ++pass) {

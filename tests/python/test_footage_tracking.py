@@ -769,6 +769,23 @@ def test_real_dot_at_a_third_of_its_contrast_is_tracked_on_every_frame(primservo
 
 
 @pytest.mark.issue8_tracker
+def test_real_dot_at_one_and_a_half_times_its_size_starts_on_the_dot(primservo_exe, tmp_path):
+    """mire-2 at 1.5 times its size (576 x 432: `compare-trackers --resize 1.5`), the dot from its
+    init points: semi-axes 15 and 12 px, under the size from which an ellipse is tracked site by
+    site, fitted once at its start through its 33 refined edges. The fit without three eighths of
+    the contour (an occluder's rule for a drawn ellipse) held three edges more within 1 px and was
+    26 px long: the dot was logged 4.7 px off on frame 1 and lost at frame 2 for good. A small
+    ellipse's fit is not cut so (EllipseTracker.cpp, robustWholeFit). Frames 1-60 tracked, within
+    1 px of the reference."""
+    from primservo_harness.resized import resize_sequence
+    need_visp_images("mire-2")
+    task, larger = resize_sequence(REPO / "data" / "tasks" / "real_dot.yaml", images("dot"), 1.5, tmp_path / "larger")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", larger,
+                           REPO / "data" / "reference" / "real_dot.csv", tol=TOL, extra=["--last", "60"])
+    assert_every_frame_tracked(res, run_dir, 60)
+
+
+@pytest.mark.issue8_tracker
 def test_real_square_edge_at_half_size_is_not_turned_onto_the_background(primservo_exe, tmp_path):
     """mire-2 at half size (192 x 144: `compare-trackers --resize 0.5`), the square's left side
     from its init points: the side is 40-45 px long, 8-11 sites. Over frames 237-241 two or
