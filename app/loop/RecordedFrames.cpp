@@ -123,6 +123,11 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       const auto resembles = session.resembles(p, I, candidate);
       return !resembles || *resembles;
     };
+    // A judge that refuses what it cannot judge (the lenient one above lets it through).
+    const auto looks_like_it = [&session, &I, p](const TrackerSeed &candidate) {
+      const auto resembles = session.resembles(p, I, candidate);
+      return resembles && *resembles;
+    };
     if (reference == LostReference::predicted) {
       // No prediction yet (a loss on the frame after a re-detection): where it was last seen.
       hint.predicted = session.predicted(p);
@@ -130,6 +135,14 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
       // The gate widens with the prediction's uncertainty, which grows every frame
       // without a measurement, up to twice its width.
       hint.gate_px = task.tracker.redetect_gate_px + std::min(3 * session.predictionSigmaPx(p), task.tracker.redetect_gate_px);
+      // Faint edges only where the motion goes on, within the re-detection
+      // gate, and judged by the look (not where it was last seen, within a
+      // gate grown for a camera that turned back: a hand-held line gone out
+      // of view was taken there on a faint texture edge by the border).
+      if (session.knowsAppearance(p)) {
+        hint.accept_faint = looks_like_it;
+        hint.faint_gate_px = task.tracker.redetect_gate_px;
+      }
     } else {
       // Back where it was last seen: as close as the gate's floor (a parallel
       // edge 40-80 px away is another object, not the one that left the view).
@@ -152,10 +165,7 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
         // was last seen 3-5 frames later), and a candidate it cannot judge is
         // refused.
         hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 4 * task.tracker.redetect_gate_px);
-        hint.accept = [&session, &I, p](const TrackerSeed &candidate) {
-          const auto resembles = session.resembles(p, I, candidate);
-          return resembles && *resembles;
-        };
+        hint.accept = looks_like_it;
       }
     }
   }

@@ -166,16 +166,49 @@ TrackerSeed Detector::detect(const Primitive &primitive, std::string &descriptio
   return kindOf(primitive).detect(*this, hint, description, record);
 }
 
-void Detector::addFaintLines() {
-  if (faint_lines_added_) return;
-  faint_lines_added_ = true;
-  cv::Mat grey, smooth, edges;
-  vpImageConvert::convert(image_, grey);
-  cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.2);
-  cv::Canny(smooth, edges, kFaintCannyLow, kFaintCannyHigh, 3, true);
-  for (const auto &line : findLines(edges, width_, height_)) {
-    lines_.push_back(line);
-    line_taken_.push_back(false);
+const std::vector<DetectedLine> &Detector::faintLines() {
+  if (!faint_lines_) {
+    cv::Mat grey, smooth, edges;
+    vpImageConvert::convert(image_, grey);
+    cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.2);
+    cv::Canny(smooth, edges, kFaintCannyLow, kFaintCannyHigh, 3, true);
+    faint_lines_ = findLines(edges, width_, height_);
+    faint_taken_.assign(faint_lines_->size(), false);
+  }
+  return *faint_lines_;
+}
+
+TrackerSeed Detector::findFaint(const DetectionHint &hint, nlohmann::json &record,
+                                const std::function<TrackerSeed(const DetectionHint &)> &find) {
+  const bool pointed_at = !hint.near.empty() && !hint.predicted;
+  if (searching_faint_ || !(pointed_at || hint.accept_faint)) throw;
+  // The faint lines join the strong ones for this search only: a later
+  // search of the frame (another reference, another primitive) that is not
+  // allowed them must not find them there.
+  const auto &faint = faintLines();
+  const size_t strong = lines_.size();
+  lines_.insert(lines_.end(), faint.begin(), faint.end());
+  line_taken_.insert(line_taken_.end(), faint_taken_.begin(), faint_taken_.end());
+  searching_faint_ = true;
+  auto restore = [&] {
+    std::copy(line_taken_.begin() + static_cast<long>(strong), line_taken_.end(), faint_taken_.begin());
+    lines_.resize(strong);
+    line_taken_.resize(strong);
+    searching_faint_ = false;
+  };
+  DetectionHint judged = hint;
+  if (!pointed_at) {
+    judged.accept = hint.accept_faint;
+    judged.gate_px = std::min(hint.gate_px, hint.faint_gate_px);
+  }
+  try {
+    TrackerSeed seed = find(judged);
+    restore();
+    record["faint"] = true;
+    return seed;
+  } catch (...) {
+    restore();
+    throw;
   }
 }
 
@@ -183,12 +216,10 @@ TrackerSeed Detector::findLine(const DetectionHint &hint, std::string &descripti
   try {
     return findLineOnce(hint, description, record);
   } catch (const DetectionFailed &) {
-    // Only where a person pointed at the line, and only when no edge there
-    // is strong enough: at the faint thresholds texture makes edges too.
-    if (hint.near.empty() || hint.predicted || faint_lines_added_) throw;
-    addFaintLines();
-    record["faint"] = true;
-    return findLineOnce(hint, description, record);
+    // Only where a person pointed at the line, or after a loss where its
+    // learnt look judges every candidate, and only when no edge there is
+    // strong enough: at the faint thresholds texture makes edges too.
+    return findFaint(hint, record, [&](const DetectionHint &h) { return findLineOnce(h, description, record); });
   }
 }
 
@@ -236,10 +267,12 @@ TrackerSeed Detector::findLimbs(const DetectionHint &hint, std::string &descript
   } catch (const DetectionFailed &) {
     // As for a line (findLine): a cylinder pointed at whose limbs are not both
     // strong edges (a light tube's limb against a white sheet).
-    if (hint.near.empty() || hint.predicted || faint_lines_added_) throw;
-    addFaintLines();
-    record["faint"] = true;
-    return findLimbsOnce(hint, description, record);
+    // Only where pointed at: after a loss two faint edges side by side that
+    // the look accepts are too easily texture (a hand-held variant's pair of
+    // 40 px texture edges by the border, 13 px off the cylinder).
+    DetectionHint pointed = hint;
+    pointed.accept_faint = nullptr;
+    return findFaint(pointed, record, [&](const DetectionHint &h) { return findLimbsOnce(h, description, record); });
   }
 }
 
@@ -273,7 +306,7 @@ TrackerSeed Detector::findLimbsOnce(const DetectionHint &hint, std::string &desc
         // At the faint thresholds both limbs must be seen over much the same
         // length: on mbt/cube from frame 210 a tube's limb paired with 41 px of
         // the cube's edge behind it.
-        if (faint_lines_added_ && std::min(lines_[i].support, lines_[j].support) <
+        if (searching_faint_ && std::min(lines_[i].support, lines_[j].support) <
                                       kMinFaintLimbRatio * std::max(lines_[i].support, lines_[j].support))
           continue;
         double score = std::min(lines_[i].support, lines_[j].support);

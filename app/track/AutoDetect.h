@@ -14,6 +14,7 @@
 // Detector: what a primitive took is not offered to the next ones.
 
 #include <array>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -81,6 +82,14 @@ struct DetectionHint {
   /// After a loss: whether a candidate looks like the lost primitive (its
   /// tracker's appearance); one it refuses is skipped, the next tried.
   std::function<bool(const TrackerSeed &)> accept;
+  /// After a loss, when the tracker learnt the primitive's look: a judge that
+  /// refuses what it cannot judge. With it, a line or cylinder not found
+  /// among the frame's strong edges is looked for among its faint ones too
+  /// (a sheet's edge whose contrast fell as the camera moved); without a
+  /// judge texture's faint edges would be taken. Lines only: a cylinder's
+  /// faint limbs are searched only where the task points at them.
+  std::function<bool(const TrackerSeed &)> accept_faint;
+  double faint_gate_px = INFINITY;  ///< the faint candidates' gate (gate_px if smaller)
   bool empty() const { return near.empty() && !roi && !predicted; }
 };
 
@@ -112,10 +121,16 @@ class Detector {
  private:
   std::array<vpImagePoint, 2> seedSegment(const DetectedLine &line) const;
   /// The frame's straight edges again with Canny's thresholds lowered
-  /// (kFaintCanny*), added once to lines_ after the strong ones: a line the
-  /// task's near pixels point at may be fainter than the detector's default
-  /// finds (a white sheet on a white table).
-  void addFaintLines();
+  /// (kFaintCanny*), found once: a line the task's near pixels point at may
+  /// be fainter than the detector's default finds (a white sheet on a white
+  /// table), and so may one lost on a frame where its contrast fell.
+  const std::vector<DetectedLine> &faintLines();
+  /// Called from a finder's catch block: rethrows unless the faint lines may
+  /// be searched (near pixels at the start, or a strict judge after a loss),
+  /// then runs `find` again with them added to the strong ones (for that
+  /// search only) and the judge that applies.
+  TrackerSeed findFaint(const DetectionHint &hint, nlohmann::json &record,
+                        const std::function<TrackerSeed(const DetectionHint &)> &find);
   /// After a loss, a cylinder seen by one limb only: that limb and the other
   /// where the expected limbs' width puts it, if the lost cylinder's look
   /// accepts both.
@@ -129,7 +144,9 @@ class Detector {
   std::vector<DetectedEllipse> ellipses_;  ///< by decreasing quality
   std::vector<std::array<vpImagePoint, 4>> quadrilaterals_;  ///< convex four-corner contours, largest first
   std::vector<bool> line_taken_, ellipse_taken_, quadrilateral_taken_;
-  bool faint_lines_added_ = false;
+  std::optional<std::vector<DetectedLine>> faint_lines_;  ///< by decreasing support, once searched
+  std::vector<bool> faint_taken_;
+  bool searching_faint_ = false;  ///< the faint lines are in lines_ (findFaint)
 };
 
 }  // namespace primservo

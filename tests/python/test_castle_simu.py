@@ -1,5 +1,6 @@
 """castle_simu: the tower of ViSP-images/mbt-depth/Castle-simu as a box, its edges' truth from the
 recorded poses, and `primservo-harness castle-edges`, which tracks every edge in view."""
+import re
 import subprocess
 import sys
 
@@ -65,6 +66,12 @@ def test_castle_edges_command_tracks_every_edge_in_view(primservo_exe, tmp_path)
     # The front face's bottom and right edges (the footage tests): every frame, none over 1 px off.
     for edge in ("1–2", "2–3"):
         assert rows[edge][3] == "40/40" and rows[edge][6] == "0", table
+    # 4-5 starts on the left face seen edge-on and is off until frame 16, is lost at frame 17 and
+    # found again among the faint edges after a loss (AutoDetect.cpp, findFaint), then followed
+    # to the end within 1 px; until the fifteenth round it was not found again (16/40 tracked).
+    tracked = int(rows["4–5"][3].split("/")[0])
+    off = re.fullmatch(r"(\d+) \((\d+)–(\d+)\)", rows["4–5"][6])
+    assert tracked >= 35 and off and int(off.group(3)) <= 16, table
     assert res.stdout.startswith("| edge (corners)")
 
 

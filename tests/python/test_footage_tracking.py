@@ -841,6 +841,21 @@ def test_real_faint_edge_of_a_sheet_on_a_table(primservo_exe, tmp_path, init):
         assert len(detected) == 1 and detected[0].get("faint") is True, detected
 
 
+def run_sheet_edge_at_half_size(primservo_exe, tmp_path, last):
+    """mbt/cube's sheet edge (real_sheet_edge.yaml) at half size, frames 0 to `last`: the resized
+    task, check's results and the run's log with its ground truth."""
+    from primservo_harness.resized import resize_sequence
+    need_visp_images("mbt")
+    reference = REPO / "data" / "reference" / "real_sheet_edge.csv"
+    task, half = resize_sequence(REPO / "data" / "tasks" / "real_sheet_edge.yaml", images("cylinder"), 0.5,
+                                 tmp_path / "half")
+    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", half, reference, tol=TOL,
+                           extra=["--first", "0", "--last", str(last)])
+    log = L.read_run(run_dir)
+    C.with_ground_truth(log, reference, tf.load_task(task).feature_names())
+    return task, res, log
+
+
 @pytest.mark.issue8_tracker
 def test_real_sheet_edge_at_half_size_starts_on_the_sheet(primservo_exe, tmp_path):
     """mbt/cube at half size (320 x 240: `compare-trackers --resize 0.5`), the sheet's faint
@@ -851,22 +866,32 @@ def test_real_sheet_edge_at_half_size_starts_on_the_sheet(primservo_exe, tmp_pat
     sites split between two edges keep the line near it. Frames 0-110 tracked, the first within
     0.5 px and 1°, every one within 1.5 px (its angle within 3.5°: a faint paper edge at half
     size; lost at frame 111, 7 sites over 30 px)."""
-    from primservo_harness.resized import resize_sequence
-    need_visp_images("mbt")
-    reference = REPO / "data" / "reference" / "real_sheet_edge.csv"
-    task, half = resize_sequence(REPO / "data" / "tasks" / "real_sheet_edge.yaml", images("cylinder"), 0.5,
-                                 tmp_path / "half")
-    res, run_dir = C.check(task, None, tmp_path / "run", primservo_exe, "run", half, reference, tol=TOL,
-                           extra=["--first", "0", "--last", "110"])
-    log = L.read_run(run_dir)
+    task, res, log = run_sheet_edge_at_half_size(primservo_exe, tmp_path, 110)
     assert next(r for r in res if r.name == "primservo exit status").passed, C.format_table(res)
     assert len(log) == 111 and np.all(log.col("tracked") == 1), log.summary["losses"]
-    names = tf.load_task(task).feature_names()
-    C.with_ground_truth(log, reference, names)
-    drho, dth = C.line_errors_per_row(log, names)
+    drho, dth = C.line_errors_per_row(log, tf.load_task(task).feature_names())
     px = tf.load_task(task).camera.px
     assert drho[0] * px < 0.5 and np.degrees(dth[0]) < 1.0, (drho[0] * px, np.degrees(dth[0]))
     assert np.max(drho) * px < 1.5 and np.degrees(np.max(dth)) < 3.5, (np.max(drho) * px, np.degrees(np.max(dth)))
+
+
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_at_half_size_is_found_again_among_faint_edges(primservo_exe, tmp_path):
+    """The same sheet edge over all 171 frames at half size: at frame 111 it is lost (7 sites
+    over 30 px do not fix its angle), and the paper's edge is then too faint for the detector's
+    Canny thresholds, so it was never found again (111/171 tracked). After a loss the faint edges
+    are searched too when the tracker learnt the line's look, which judges every one of them
+    (AutoDetect.cpp, findFaint): it is re-detected at frame 112 and tracked to the end, on the
+    sheet."""
+    task, res, log = run_sheet_edge_at_half_size(primservo_exe, tmp_path, 170)
+    redetected = [d for d in log.summary["detected"] if d["mode"] == "auto"]
+    assert redetected and all(d.get("faint") for d in redetected), log.summary["detected"]
+    tracked = log.col("tracked") == 1
+    assert len(log) == 171 and tracked.sum() >= 168, (tracked.sum(), log.summary["losses"])
+    drho, dth = C.line_errors_per_row(log, tf.load_task(task).feature_names())
+    px = tf.load_task(task).camera.px
+    assert np.max(drho[tracked]) * px < 1.5 and np.degrees(np.max(dth[tracked])) < 3.5, \
+        (np.max(drho[tracked]) * px, np.degrees(np.max(dth[tracked])))
 
 
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
@@ -963,16 +988,23 @@ def test_real_ellipse_from_init_points_inside_it(primservo_exe, tmp_path, inside
 
 @pytest.mark.issue8_tracker
 def test_real_line_whose_sites_shrink_is_lost_for_that_not_out_of_view(primservo_exe, tmp_path):
-    """Init points a little off the cube's bottom edge on mbt/cube, on the table's faint marks
-    beside it: ViSP's sites die one by one and after two frames span 4 px, in the middle of the
-    image. The loss said "out of view"; it says what happened now."""
+    """Init points a little off the cube's bottom edge on mbt/cube, on the sheet's faint lower
+    edge beside it: ViSP's sites die one by one and after two frames span 4 px, in the middle of
+    the image. The loss said "out of view"; it says what happened now. Since the fifteenth round
+    the faint edges are searched after a loss (judged by the look learnt in frames 0-1), and the
+    same edge is found again at frame 3 (it ended with exit 3 before): the line it started on."""
     need_visp_images("mbt")
     task = mbt_line_task(tmp_path, [[400, 352], [445, 319]])
     proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(images("cylinder")), "--first", "0",
                            "--last", "3", "--out", str(tmp_path / "run"), "-q"], capture_output=True, text=True)
-    assert proc.returncode == 3, proc.stderr
-    losses = L.read_run(tmp_path / "run").summary["losses"]
+    assert proc.returncode == 0, proc.stderr
+    log = L.read_run(tmp_path / "run")
+    losses = log.summary["losses"]
+    assert [loss["frame"] for loss in losses] == [2], losses
     assert "sites span only" in losses[0]["reason"] and "out of view" not in losses[0]["reason"], losses
+    assert [d["frame"] for d in log.summary["detected"] if d["mode"] == "auto" and d.get("faint")] == [3]
+    px = MBT_CAMERA["px"]
+    assert abs(log.s[3, 0] - log.s[0, 0]) * px < 0.5 and np.degrees(abs(log.s[3, 1] - log.s[0, 1])) < 0.2, log.s[:4]
 
 
 def test_sheet_reference_is_what_the_maker_makes(tmp_path):
