@@ -6,7 +6,7 @@ VENV := .venv
 PRIMSERVO := $(BUILD)/primservo
 DEMO_OUT ?= out/demo
 
-.PHONY: all setup configure build app test test-cpp test-python demo bench clean
+.PHONY: all setup configure build app test test-cpp test-python demo bench footage clean
 
 all: build
 
@@ -48,6 +48,11 @@ demo: app
 bench: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target primservo bench_render bench_control bench_tracking bench_startup_floor
 	@bash scripts/bench.sh $(PRIMSERVO)
+
+# every table of the README's "Fast footage" section (about 5 min on a 2-core machine)
+footage: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target primservo bare_me_track
+	@bash scripts/footage.sh $(PRIMSERVO) $(BUILD)/tools/bare_me_track
 
 clean:
 	rm -rf $(BUILD) build-python out
