@@ -83,10 +83,23 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
     // primitive was: the prediction overshot (the camera stopped or turned
     // back). Its look alone is not enough: an occluder's side crossing a line,
     // as bright, took the line 32° round onto it in one frame, logged tracked.
+    const std::string what = trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker";
     try {
-      motion_[k].gate(trackers_[k]->measurement(), trackers_.size() > 1 ? "scene[" + std::to_string(k) + "]" : "tracker");
+      motion_[k].gate(trackers_[k]->measurement(), what);
     } catch (const TrackingLost &) {
       if (!trackers_[k]->looksLikeItself(I) || !motion_[k].acceptsAroundLast(trackers_[k]->measurement())) throw;
+    }
+    // The first frame after a (re)start has no rate to predict with, and its
+    // gate lets in any motion a hand-held camera makes: a line that moved
+    // farther than the gate's floor must look like what was tracked (at
+    // --step 3 a hand-held line re-detected at 75 px a frame went onto the
+    // bar beside it, 74 px off, logged tracked).
+    if (motion_[k].rateUnknown()) {
+      const double moved = motion_[k].movedPx(trackers_[k]->measurement());
+      const auto look = moved > task_.tracker.max_jump_px ? trackers_[k]->judgeLook(I) : std::nullopt;
+      if (look && !*look)
+        throw TrackingLost(what + ": moved " + std::to_string(static_cast<int>(std::round(moved))) +
+                           " px in the first frame after its start and does not look like what was tracked");
     }
   }
   updateFeatures();

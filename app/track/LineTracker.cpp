@@ -267,6 +267,11 @@ class LinesTracker : public PrimitiveTracker {
     return true;
   }
 
+  std::optional<bool> judgeLook(const vpImage<unsigned char> &I) const override {
+    if (count_ != 1) return std::nullopt;
+    return lookOf(I, 0);
+  }
+
   bool knowsAppearance() const override {
     return std::any_of(templates_.begin(), templates_.end(), [](const auto &t) { return t.has_value(); });
   }
@@ -724,11 +729,16 @@ class LinesTracker : public PrimitiveTracker {
   /// (compareWithTemplate), as a re-detected candidate must.
   /// `unknown`: the answer when it cannot say (no template, too little in view).
   bool looksLikeItself(const vpImage<unsigned char> &I, size_t k, bool unknown = true) const {
-    if (!templates_[k] || k >= line_inliers_.size()) return unknown;
+    return lookOf(I, k).value_or(unknown);
+  }
+
+  /// looksLikeItself's judgement, nothing when it cannot say (no template, too little in view).
+  std::optional<bool> lookOf(const vpImage<unsigned char> &I, size_t k) const {
+    if (!templates_[k] || k >= line_inliers_.size()) return std::nullopt;
     ImageLine aligned = measurement_.lines[k];
     alignLineToReference(aligned.rho, aligned.theta, learnt_at_[k].rho, learnt_at_[k].theta);
     const auto fit = compareWithTemplate(I, cam_, aligned, line_inliers_[k], *templates_[k]);
-    if (!fit) return unknown;
+    if (!fit) return std::nullopt;
     return fit->gain > 1 / kMaxGainRatio && fit->gain < kMaxGainRatio && fit->mismatch <= kMaxMismatch;
   }
 

@@ -90,6 +90,16 @@ void PrimitiveMotion::restart(const ImageMeasurement &m) {
   }
   filter_ = MotionFilter(noise, dt_);
   filter_.update(flattenMeasurement(m));
+  frames_since_restart_ = 0;
+}
+
+double PrimitiveMotion::movedPx(const ImageMeasurement &m) const {
+  const auto z = flattenMeasurement(alignToReference(m, shape_)), last = flattenMeasurement(shape_);
+  const auto k = kinds(shape_);
+  double moved = 0;
+  for (size_t i = 0; i < z.size() && i < last.size() && i < k.size(); ++i)
+    if (k[i] == Kind::Position) moved = std::max(moved, std::fabs(z[i] - last[i]) * cam_.get_px());
+  return moved;
 }
 
 std::optional<ImageMeasurement> PrimitiveMotion::predicted() const {
@@ -208,6 +218,7 @@ ImageMeasurement PrimitiveMotion::update(const ImageMeasurement &m) {
   const ImageMeasurement aligned = alignToReference(m, *predicted());
   filter_.update(flattenMeasurement(aligned));
   shape_ = aligned;
+  ++frames_since_restart_;
   return aligned;
 }
 

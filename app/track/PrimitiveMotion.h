@@ -48,6 +48,10 @@ class PrimitiveMotion {
   /// measurement, where the primitive was: what a prediction that overshot
   /// (the camera stopped or turned back) leaves.
   bool acceptsAroundLast(const ImageMeasurement &m) const;
+  /// Whether no frame has been measured since restart(): the rate is unknown.
+  bool rateUnknown() const { return frames_since_restart_ == 0; }
+  /// How far (pixels) m's position lies from the last accepted measurement's.
+  double movedPx(const ImageMeasurement &m) const;
   /// Takes this frame's measurement (aligned to the prediction); returns it aligned.
   ImageMeasurement update(const ImageMeasurement &m);
   /// A frame without a measurement.
@@ -69,6 +73,7 @@ class PrimitiveMotion {
   bool known_;
   ImageMeasurement shape_;
   MotionFilter filter_;
+  int frames_since_restart_ = 0;
 };
 
 }  // namespace primservo

@@ -98,6 +98,12 @@ class PrimitiveTracker {
     (void)I;
     return false;
   }
+  /// The same judgement where the tracker can make it (a single line with its
+  /// learnt template, enough of it in view); nothing where it cannot.
+  virtual std::optional<bool> judgeLook(const vpImage<unsigned char> &I) const {
+    (void)I;
+    return std::nullopt;
+  }
 };
 
 /// The line x cos θ + y sin θ = ρ (normalised) as the segment between the

@@ -5,7 +5,8 @@
 // far off, the measurement is another object. A centre may move up to the
 // ellipse's smaller semi-axis whatever the filter's uncertainty. And the gate
 // around where a line was (acceptsAroundLast), what a refused look-alike must
-// pass to be taken for a prediction that overshot.
+// pass to be taken for a prediction that overshot; and whether the rate is
+// known yet after a restart, with how far a measurement moved from the last.
 
 #include <gtest/gtest.h>
 
@@ -131,6 +132,21 @@ TEST(PrimitiveMotionGate, WhereTheLineWasIsWhatAnOvershootLeaves) {
   // (ServoSession::track forgave that for its look alone), or far from it.
   EXPECT_FALSE(motion.acceptsAroundLast(lineAt(100, 32)));
   EXPECT_FALSE(motion.acceptsAroundLast(lineAt(-100, 0)));
+}
+
+TEST(PrimitiveMotionGate, TheRateIsUnknownOnlyUntilTheFirstFrameAfterARestart) {
+  // ServoSession::track judges the look of a line that jumps in that first
+  // frame, where the gate, with no rate, lets any hand-held motion in.
+  PrimitiveMotion motion(TrackerSpec{}, kCamera, 0.04, false);
+  motion.restart(lineAt(100, 10));
+  EXPECT_TRUE(motion.rateUnknown());
+  EXPECT_NEAR(motion.movedPx(lineAt(112, 10)), 12, 1e-9);
+  EXPECT_NEAR(motion.movedPx(lineAt(-88, 190)), 12, 1e-9);  // the same line the other way round
+  motion.update(lineAt(112, 10));
+  EXPECT_FALSE(motion.rateUnknown());
+  EXPECT_NEAR(motion.movedPx(lineAt(112, 10)), 0, 1e-9);
+  motion.restart(lineAt(50, 0));
+  EXPECT_TRUE(motion.rateUnknown());
 }
 
 }  // namespace

@@ -101,16 +101,24 @@ def test_an_edge_kept_through_a_turn_back_at_the_border_and_never_the_bar_that_p
     assert all(d.get("near") != "last_seen" for d in summary["detected"]), summary["detected"]
 
 
-def test_a_line_that_turns_back_beyond_its_gate_is_kept_when_it_looks_like_itself(primservo_exe, tmp_path):
+@pytest.fixture(scope="module")
+def line_variant_1(tmp_path_factory):
+    """compare-trackers' first hand-held line variant (`compare.variant_spec("line", 1)`)."""
+    import yaml
+    from primservo_harness import compare as M
+    from primservo_harness.generate import generate
+    base = tmp_path_factory.mktemp("line_variant_1")
+    (base / "spec.yaml").write_text(yaml.safe_dump(M.variant_spec("line", 1), sort_keys=False))
+    return generate(base / "spec.yaml", base / "seq", workers=2)["out"]
+
+
+def test_a_line_that_turns_back_beyond_its_gate_is_kept_when_it_looks_like_itself(primservo_exe, line_variant_1,
+                                                                                     tmp_path):
     """compare-trackers' first hand-held line variant: at frame 7 the camera turns back and the
     line comes out 41.5 px from its constant-velocity prediction, past the 38 px gate. It was
     lost there and never re-detected (the motion-blurred edge gives the detector no segment);
     the tracker now keeps a measurement out of the gate that fits the line's edge template."""
-    import yaml
-    from primservo_harness import compare as M
-    from primservo_harness.generate import generate
-    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(M.variant_spec("line", 1), sort_keys=False))
-    seq = generate(tmp_path / "spec.yaml", tmp_path / "seq", workers=2)["out"]
+    seq = line_variant_1
     proc, log, truth, summary = run(primservo_exe, seq, tmp_path / "run")
     assert proc.returncode == 0, proc.stderr
     # The one loss is at frame 29, where an eighth of the line is in view (re-detected at 30).
@@ -125,3 +133,30 @@ def test_a_line_that_turns_back_beyond_its_gate_is_kept_when_it_looks_like_itsel
         # Within the issue's bounds while most of the line is in view; half of it at frame 28.
         bound = (0.5, 0.2) if truth["visible"][i] > 0.7 else (1.0, 1.0)
         assert d_rho < bound[0] and d_theta < bound[1], (i, d_rho, d_theta)
+
+
+def test_after_a_re_detection_a_jump_that_does_not_look_like_the_line_is_a_loss(primservo_exe, line_variant_1,
+                                                                                 tmp_path):
+    """The same variant read every third frame (`--step 3`: the image moves up to 75 px a frame,
+    three times the issue's hand-held camera). The line is lost at frame 6 and re-detected at
+    frame 9 among the faint edges; the motion model then starts again with no rate, and the
+    first frame's gate lets any hand-held motion in: at frame 12 its sites took the bright bar
+    beside it, 74 px off, logged tracked. A line that moves farther than the gate's floor in the
+    first frame after its (re)start must now look like what was tracked (ServoSession::track):
+    frame 12 is a loss, and no frame is tracked on another object."""
+    import subprocess
+    import numpy as np
+    from primservo_harness import check as C, taskfile as tf
+    out = tmp_path / "run"
+    proc = subprocess.run(
+        [str(primservo_exe), "run", str(line_variant_1 / "task.yaml"), "--images", str(line_variant_1 / "image.%04d.png"),
+         "--step", "3", "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(out)
+    names = tf.load_task(out / "task.yaml").feature_names()
+    C.with_ground_truth(log, line_variant_1 / "ground_truth.csv", names)
+    drho = C.line_errors_per_row(log, names)[0] * 480
+    tracked = log.col("tracked") == 1
+    assert not np.any(drho[tracked] > 8), (np.flatnonzero(tracked & (drho > 8)), drho[tracked])
+    reasons = {loss["frame"]: loss["reason"] for loss in log.summary["losses"]}
+    assert "in the first frame after its start and does not look like what was tracked" in reasons.get(12, ""), reasons
