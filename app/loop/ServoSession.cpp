@@ -89,20 +89,29 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
     } catch (const TrackingLost &) {
       if (!trackers_[k]->looksLikeItself(I) || !motion_[k].acceptsAroundLast(trackers_[k]->measurement())) throw;
     }
-    // The first frame after a (re)start has no rate to predict with, and its
-    // gate lets in any motion a hand-held camera makes: a line that moved
-    // farther than the gate's floor must look like what was tracked (at
-    // --step 3 a hand-held line re-detected at 75 px a frame went onto the
-    // bar beside it, 74 px off, logged tracked).
-    if (motion_[k].rateUnknown()) {
-      const double moved = motion_[k].movedPx(trackers_[k]->measurement());
-      const auto look = moved > task_.tracker.max_jump_px ? trackers_[k]->judgeLook(I) : std::nullopt;
-      if (look && !*look)
-        throw TrackingLost(what + ": moved " + std::to_string(static_cast<int>(std::round(moved))) +
-                           " px in the first frame after its start and does not look like what was tracked");
-    }
+    judgeJumpByLook(k, I, what);
   }
   updateFeatures();
+}
+
+void ServoSession::judgeJumpByLook(size_t k, const vpImage<unsigned char> &I, const std::string &what) const {
+  // A measurement the gate passes may still be a look-alike: the gate is as
+  // wide as the motion it expects, and a hand-held camera's is wide (in the
+  // first frame after a (re)start, with no rate known, any motion it makes).
+  // A line farther than the gate's floor from where it was expected (from
+  // where it was, in that first frame) must look like what was tracked: at
+  // --step 3 hand-held lines moving 75 px a frame were logged on the bright
+  // bar beside them, 74 px off.
+  const ImageMeasurement &m = trackers_[k]->measurement();
+  const bool first = motion_[k].rateUnknown();
+  const double off = first ? motion_[k].movedPx(m) : motion_[k].offPredictionPx(m);
+  if (!(off > task_.tracker.max_jump_px)) return;
+  const auto look = trackers_[k]->judgeLook(I);
+  if (!look || *look) return;
+  const std::string px = std::to_string(static_cast<int>(std::round(off)));
+  throw TrackingLost(what + (first ? ": moved " + px + " px in the first frame after its start"
+                                   : ": is " + px + " px from its prediction") +
+                     " and does not look like what was tracked");
 }
 
 void ServoSession::coast() {

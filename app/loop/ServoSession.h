@@ -84,6 +84,10 @@ class ServoSession {
 
  private:
   void restarted();
+  /// Throws TrackingLost when primitive k's measurement, passed by the gate,
+  /// lies farther than max_jump_px from where it was expected and its tracker
+  /// judges that it does not look like what it followed.
+  void judgeJumpByLook(size_t k, const vpImage<unsigned char> &I, const std::string &what) const;
   /// The last measurement of a primitive: its tracker's, or the one given to measure().
   ImageMeasurement lastMeasurement(size_t primitive) const;
 

@@ -93,6 +93,17 @@ void PrimitiveMotion::restart(const ImageMeasurement &m) {
   frames_since_restart_ = 0;
 }
 
+double PrimitiveMotion::offPredictionPx(const ImageMeasurement &m) const {
+  const auto p = predicted();
+  if (!p) return 0;
+  const auto z = flattenMeasurement(alignToReference(m, *p)), q = flattenMeasurement(*p);
+  const auto k = kinds(shape_);
+  double off = 0;
+  for (size_t i = 0; i < z.size() && i < q.size() && i < k.size(); ++i)
+    if (k[i] == Kind::Position) off = std::max(off, std::fabs(z[i] - q[i]) * cam_.get_px());
+  return off;
+}
+
 double PrimitiveMotion::movedPx(const ImageMeasurement &m) const {
   const auto z = flattenMeasurement(alignToReference(m, shape_)), last = flattenMeasurement(shape_);
   const auto k = kinds(shape_);

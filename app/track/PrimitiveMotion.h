@@ -52,6 +52,8 @@ class PrimitiveMotion {
   bool rateUnknown() const { return frames_since_restart_ == 0; }
   /// How far (pixels) m's position lies from the last accepted measurement's.
   double movedPx(const ImageMeasurement &m) const;
+  /// How far (pixels) m's position lies from the prediction's (0 before the first frame).
+  double offPredictionPx(const ImageMeasurement &m) const;
   /// Takes this frame's measurement (aligned to the prediction); returns it aligned.
   ImageMeasurement update(const ImageMeasurement &m);
   /// A frame without a measurement.

@@ -135,6 +135,24 @@ def test_a_line_that_turns_back_beyond_its_gate_is_kept_when_it_looks_like_itsel
         assert d_rho < bound[0] and d_theta < bound[1], (i, d_rho, d_theta)
 
 
+def run_every_third_frame(exe, seq, out):
+    """`primservo run --step 3` on a harness sequence: its log with the ground truth, |Δρ| (px) per
+    row and the losses' reasons by frame."""
+    import subprocess
+    from primservo_harness import check as C, taskfile as tf
+    proc = subprocess.run([str(exe), "run", str(seq / "task.yaml"), "--images", str(seq / "image.%04d.png"),
+                           "--step", "3", "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(out)
+    names = tf.load_task(out / "task.yaml").feature_names()
+    C.with_ground_truth(log, seq / "ground_truth.csv", names)
+    drho = C.line_errors_per_row(log, names)[0] * tf.load_task(out / "task.yaml").camera.px
+    return log, drho, {loss["frame"]: loss["reason"] for loss in log.summary["losses"]}
+
+
+LOOK_LOSS = "does not look like what was tracked"
+
+
 def test_after_a_re_detection_a_jump_that_does_not_look_like_the_line_is_a_loss(primservo_exe, line_variant_1,
                                                                                  tmp_path):
     """The same variant read every third frame (`--step 3`: the image moves up to 75 px a frame,
@@ -144,19 +162,23 @@ def test_after_a_re_detection_a_jump_that_does_not_look_like_the_line_is_a_loss(
     beside it, 74 px off, logged tracked. A line that moves farther than the gate's floor in the
     first frame after its (re)start must now look like what was tracked (ServoSession::track):
     frame 12 is a loss, and no frame is tracked on another object."""
-    import subprocess
     import numpy as np
-    from primservo_harness import check as C, taskfile as tf
-    out = tmp_path / "run"
-    proc = subprocess.run(
-        [str(primservo_exe), "run", str(line_variant_1 / "task.yaml"), "--images", str(line_variant_1 / "image.%04d.png"),
-         "--step", "3", "--out", str(out)], capture_output=True, text=True, timeout=120)
-    assert proc.returncode in (0, 3), proc.stderr
-    log = L.read_run(out)
-    names = tf.load_task(out / "task.yaml").feature_names()
-    C.with_ground_truth(log, line_variant_1 / "ground_truth.csv", names)
-    drho = C.line_errors_per_row(log, names)[0] * 480
+    log, drho, reasons = run_every_third_frame(primservo_exe, line_variant_1, tmp_path / "run")
     tracked = log.col("tracked") == 1
     assert not np.any(drho[tracked] > 8), (np.flatnonzero(tracked & (drho > 8)), drho[tracked])
-    reasons = {loss["frame"]: loss["reason"] for loss in log.summary["losses"]}
-    assert "in the first frame after its start and does not look like what was tracked" in reasons.get(12, ""), reasons
+    assert "in the first frame after its start and " + LOOK_LOSS in reasons.get(12, ""), reasons
+
+
+def test_a_line_farther_than_the_gate_floor_from_its_prediction_must_look_like_itself(primservo_exe,
+                                                                                       handheld_sequences, tmp_path):
+    """The shipped hand-held line every third frame: at frame 6 the image moves about 70 px, the
+    prediction (75 px a frame) still lets the bright bar beside the line in, and the line was
+    logged on it 74 px off (3 of 13 rows tracked). A single line farther than `max_jump_px` from
+    its prediction must now look like what was tracked: those frames are losses, no row is on
+    another object, and more rows are tracked (7 of 13)."""
+    import numpy as np
+    log, drho, reasons = run_every_third_frame(primservo_exe, handheld_sequences["line"], tmp_path / "run")
+    tracked = log.col("tracked") == 1
+    assert not np.any(drho[tracked] > 8), (np.flatnonzero(tracked & (drho > 8)), drho[tracked])
+    assert any("from its prediction and " + LOOK_LOSS in r for r in reasons.values()), reasons
+    assert tracked.sum() >= 6, (tracked.sum(), reasons)
