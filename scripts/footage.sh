@@ -7,13 +7,16 @@
 #   scripts/footage.sh [build/primservo] [build/tools/bare_me_track]
 #   OUT=out/footage   QUICK=1 (the full-size table and castle-edges only)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-PRIMSERVO=$(realpath "${1:-build/primservo}")
-BARE=$(realpath "${2:-$(dirname "$PRIMSERVO")/tools/bare_me_track}")
-OUT=${OUT:-out/footage}
+# Paths given relative to the caller's folder, before moving to the checkout.
+absolute() { case "$1" in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac; }
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+PRIMSERVO=$(absolute "${1:-$ROOT/build/primservo}")
+BARE=$(absolute "${2:-$(dirname "$PRIMSERVO")/tools/bare_me_track}")
+OUT=$(absolute "${OUT:-$ROOT/out/footage}")
+cd "$ROOT"
 HARNESS=.venv/bin/primservo-harness
 for exe in "$PRIMSERVO" "$BARE" "$HARNESS"; do
-  [ -x "$exe" ] || { echo "footage: $exe is missing (run make build first)" >&2; exit 2; }
+  [ -x "$exe" ] || { echo "footage: $exe is missing or not executable (make build makes them)" >&2; exit 2; }
 done
 if [ ! -d /usr/share/visp-images-data/ViSP-images ]; then
   echo "footage: the real sequences need Debian's visp-images-data (scripts/setup.sh installs it)" >&2

@@ -151,3 +151,15 @@ def test_compare_trackers_refuses_bad_counts_before_running_anything(tmp_path, a
         main(["compare-trackers", "--out", str(tmp_path / "out"), *args])
     assert message in str(stop.value)
     assert not (tmp_path / "out").exists()
+
+
+def test_make_footage_script_refuses_a_missing_executable(tmp_path):
+    """scripts/footage.sh (make footage) names what is missing and exits 2 before any run."""
+    import os
+    from conftest import REPO
+    script = REPO / "scripts" / "footage.sh"
+    res = subprocess.run(["bash", str(script), str(tmp_path / "no_primservo")], capture_output=True, text=True,
+                         timeout=60, env={**os.environ, "OUT": str(tmp_path / "out")})
+    assert res.returncode == 2, res.stderr
+    assert "no_primservo is missing or not executable" in res.stderr
+    assert not (tmp_path / "out").exists()
