@@ -94,6 +94,14 @@ void ServoSession::track(const vpImage<unsigned char> &I) {
   updateFeatures();
 }
 
+// Beyond this many times max_jump_px of expected motion a frame, every
+// measurement of a single line is judged by its look: the prediction may have
+// drifted onto a look-alike itself (three hand-held line variants at --step 3
+// went onto the bar beside the line within 10 px of a prediction already
+// there). Judging slower frames too cost the real sheet edge 25 of its 57
+// frames at --step 3 (its faint profile fails the look now and then).
+constexpr double kFastMotionJumps = 1.5;
+
 void ServoSession::judgeJumpByLook(size_t k, const vpImage<unsigned char> &I, const std::string &what) const {
   // A measurement the gate passes may still be a look-alike: the gate is as
   // wide as the motion it expects, and a hand-held camera's is wide (in the
@@ -105,7 +113,8 @@ void ServoSession::judgeJumpByLook(size_t k, const vpImage<unsigned char> &I, co
   const ImageMeasurement &m = trackers_[k]->measurement();
   const bool first = motion_[k].rateUnknown();
   const double off = first ? motion_[k].movedPx(m) : motion_[k].offPredictionPx(m);
-  if (!(off > task_.tracker.max_jump_px)) return;
+  const double speed = first ? 0 : motion_[k].predictedMotionPx();
+  if (!(off > task_.tracker.max_jump_px) && !(speed > kFastMotionJumps * task_.tracker.max_jump_px)) return;
   const auto look = trackers_[k]->judgeLook(I);
   if (!look || *look) return;
   const std::string px = std::to_string(static_cast<int>(std::round(off)));

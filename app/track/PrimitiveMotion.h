@@ -54,6 +54,8 @@ class PrimitiveMotion {
   double movedPx(const ImageMeasurement &m) const;
   /// How far (pixels) m's position lies from the prediction's (0 before the first frame).
   double offPredictionPx(const ImageMeasurement &m) const;
+  /// How far (pixels) the prediction lies from the last accepted measurement: the motion expected.
+  double predictedMotionPx() const { return predicted() ? movedPx(*predicted()) : 0; }
   /// Takes this frame's measurement (aligned to the prediction); returns it aligned.
   ImageMeasurement update(const ImageMeasurement &m);
   /// A frame without a measurement.

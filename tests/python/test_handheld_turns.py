@@ -182,3 +182,23 @@ def test_a_line_farther_than_the_gate_floor_from_its_prediction_must_look_like_i
     assert not np.any(drho[tracked] > 8), (np.flatnonzero(tracked & (drho > 8)), drho[tracked])
     assert any("from its prediction and " + LOOK_LOSS in r for r in reasons.values()), reasons
     assert tracked.sum() >= 6, (tracked.sum(), reasons)
+
+
+def test_a_fast_line_is_judged_by_its_look_even_near_its_prediction(primservo_exe, tmp_path):
+    """compare-trackers' eighth hand-held line variant every third frame: the line moves 60-75 px
+    a frame, and at frame 33 the prediction had followed that motion onto the bright bar beside
+    the line, whose edge lay 9 px from it, under the 10 px beyond which a jump is judged: logged
+    tracked 73 px off for two frames. Where the expected motion is over 1.5 max_jump_px a frame
+    every measurement of a single line is judged by its look (ServoSession::judgeJumpByLook):
+    frame 33 is a loss, frame 36 the line again, no row on another object."""
+    import numpy as np
+    import yaml
+    from primservo_harness import compare as M
+    from primservo_harness.generate import generate
+    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(M.variant_spec("line", 8), sort_keys=False))
+    seq = generate(tmp_path / "spec.yaml", tmp_path / "seq", workers=2)["out"]
+    log, drho, reasons = run_every_third_frame(primservo_exe, seq, tmp_path / "run")
+    tracked = log.col("tracked") == 1
+    assert not np.any(drho[tracked] > 8), (np.flatnonzero(tracked & (drho > 8)), drho[tracked])
+    assert LOOK_LOSS in reasons.get(33, ""), reasons
+    assert tracked[-1] and drho[-1] < 1, (tracked[-1], drho[-1])
