@@ -71,6 +71,28 @@ enum class LostReference { predicted, last_seen };
 // may turn in the image (an edge of a box the camera orbits turns 1-2° a
 // frame on ViSP-images/mbt/cube).
 constexpr double kLostImageSpeedPx = 25, kLostImageTurnDeg = 3;
+// How far (degrees) an edge detected near the task's init points may turn
+// from the line they draw: clicks a few pixels off at both ends of a short
+// line turn it by up to ~10°; another edge near them crosses it.
+constexpr double kClickedLineTurnDeg = 20;
+
+/// The lines a line's or cylinder's init points draw (pairs of points, in
+/// order), normalised; nothing for pairs of one point.
+std::optional<ImageMeasurement> clickedLines(const vpCameraParameters &cam, const std::vector<PixelPoint> &points) {
+  if (points.size() < 2 || points.size() % 2 != 0) return std::nullopt;
+  ImageMeasurement drawn;
+  for (size_t i = 0; i + 1 < points.size(); i += 2) {
+    const double x1 = (points[i][0] - cam.get_u0()) / cam.get_px(), y1 = (points[i][1] - cam.get_v0()) / cam.get_py();
+    const double x2 = (points[i + 1][0] - cam.get_u0()) / cam.get_px(), y2 = (points[i + 1][1] - cam.get_v0()) / cam.get_py();
+    const double length = std::hypot(x2 - x1, y2 - y1);
+    if (!(length > 0)) return std::nullopt;
+    ImageLine l;
+    l.theta = std::atan2(x2 - x1, -(y2 - y1));  // the normal (-(y2 - y1), x2 - x1)
+    l.rho = x1 * std::cos(l.theta) + y1 * std::sin(l.theta);
+    drawn.lines.push_back(l);
+  }
+  return drawn;
+}
 
 /// What points detection at the primitive: the task's near points and region
 /// at the start; after a loss the reference and the gate around it.
@@ -97,6 +119,12 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
           for (const auto &q : init->points) u += q[0], v += q[1];
           const double n = static_cast<double>(init->points.size());
           hint.near.push_back(pixel({u / n, v / n}));
+          // The points also draw the line (a cylinder's two limbs): an edge
+          // across it is not what they point at (a sheet's edge at 0.4 times
+          // its contrast, ~4 grey levels, was taken on another edge 81° off,
+          // 17 px from the points' middle).
+          hint.last_seen = clickedLines(task.camera.pinhole(), init->points);
+          hint.gate_deg = kClickedLineTurnDeg;
         } else {
           for (const auto &q : init->points) hint.near.push_back(pixel(q));
         }

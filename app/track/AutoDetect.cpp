@@ -108,10 +108,11 @@ double ellipseGap(const DetectedEllipse &e, double u, double v) {
 double lineCost(const DetectedLine &l, const DetectionHint &hint, const DetectedLine *predicted) {
   const double um = 0.5 * (l.a.get_u() + l.b.get_u()), vm = 0.5 * (l.a.get_v() + l.b.get_v());
   if (!inRoi(hint, um, vm)) return INFINITY;
+  if (turnedPast(l, lastSeenLine(hint, 0, 1), hint.gate_deg)) return INFINITY;
   double cost = 0;
   if (predicted) {
     const double gap = lineGap(l, *predicted);
-    if (gap > hint.gate_px || turnedPast(l, lastSeenLine(hint, 0, 1), hint.gate_deg)) return INFINITY;
+    if (gap > hint.gate_px) return INFINITY;
     cost += gap;
   }
   if (!hint.near.empty()) {
@@ -318,6 +319,13 @@ TrackerSeed Detector::findLimbsOnce(const DetectionHint &hint, std::string &desc
           });
           if (gap > hint.gate_px) continue;
           score /= 1 + gap;
+        }
+        if (!limb[0]) {
+          // The limbs the task's init points draw: neither may be crossed, either way round.
+          const auto seen0 = lastSeenLine(hint, 0, 2), seen1 = lastSeenLine(hint, 1, 2);
+          if ((turnedPast(lines_[i], seen0, hint.gate_deg) || turnedPast(lines_[j], seen1, hint.gate_deg)) &&
+              (turnedPast(lines_[i], seen1, hint.gate_deg) || turnedPast(lines_[j], seen0, hint.gate_deg)))
+            continue;
         }
         if (limb[0]) {
           // After a loss: the pair must continue the two predicted limbs, either way round.

@@ -73,6 +73,8 @@ struct DetectionHint {
   /// (which counts a degree as a pixel). A gate widened for the distance a
   /// lost primitive may have moved, or a prediction turned by a noisy rate,
   /// must not let in an edge turned 20-70° (another side of the same box).
+  /// At a start from init points that did not start the tracker: the
+  /// line(s) they draw, which a detected edge may not cross either.
   std::optional<ImageMeasurement> last_seen;
   double gate_deg = 180;
   /// Refuse when more than one distinct candidate passes: a gate grown

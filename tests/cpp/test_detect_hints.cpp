@@ -80,6 +80,74 @@ TEST(DetectHints, ALineTurnedPastTheAngleGateIsRefusedWhateverTheDistanceGate) {
   EXPECT_THROW(gated.findLine(hint, description, record), DetectionFailed);
 }
 
+/// A grey image, darker on one side of the line through (u, v) turned `deg` from the vertical.
+vpImage<unsigned char> halfPlane(double u, double v, double deg) {
+  vpImage<unsigned char> I(300, 400, 200);
+  const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  for (unsigned i = 0; i < I.getHeight(); ++i)
+    for (unsigned j = 0; j < I.getWidth(); ++j)
+      if ((j - u) * c - (i - v) * s < 0) I[i][j] = 60;
+  return I;
+}
+
+TEST(DetectHints, AnEdgeNearTheClickedPointsMayNotCrossTheLineTheyDraw) {
+  // Init points that did not start the tracker (RecordedFrames.cpp) point
+  // with their middle, (200, 150), and draw a vertical line: the one edge
+  // there turned 60° crosses it (on a dull real frame, another edge 81° off
+  // was taken); one turned 10° is the line clicked a few pixels off.
+  DetectionHint hint;
+  hint.cam = vpCameraParameters(1, 1, 0, 0);  // normalised coordinates are pixels
+  vpImagePoint middle;
+  middle.set_uv(200, 150);
+  hint.near = {middle};
+  ImageMeasurement clicked;
+  clicked.lines = {ImageLine{200, 0}};  // u = 200
+  std::string description;
+  nlohmann::json record;
+  Detector pointed_only(halfPlane(205, 150, 60));
+  EXPECT_NO_THROW(pointed_only.findLine(hint, description, record)) << "the near pixel alone lets the crossing edge in";
+  hint.last_seen = clicked;
+  hint.gate_deg = 20;
+  Detector crossing(halfPlane(205, 150, 60));
+  EXPECT_THROW(crossing.findLine(hint, description, record), DetectionFailed);
+  Detector along(halfPlane(205, 150, 10));
+  const TrackerSeed seed = along.findLine(hint, description, record);
+  ASSERT_EQ(seed.lines.size(), 1u);
+  EXPECT_NEAR(0.5 * (seed.lines[0][0].get_u() + seed.lines[0][1].get_u()), 205, 3) << description;
+}
+
+TEST(DetectHints, LimbsNearTheClickedPointsMayNotCrossTheLimbsTheyDraw) {
+  // Four init points draw two vertical limbs, u = 180 and 220; a bright bar
+  // lying across them (rows 130-170) has the only pair of edges there.
+  DetectionHint hint;
+  hint.cam = vpCameraParameters(1, 1, 0, 0);
+  vpImagePoint middle;
+  middle.set_uv(200, 150);
+  hint.near = {middle};
+  auto bar = [](bool upright) {
+    vpImage<unsigned char> I(300, 400, 90);
+    for (unsigned i = 0; i < I.getHeight(); ++i)
+      for (unsigned j = 0; j < I.getWidth(); ++j)
+        if (upright ? (j >= 180 && j < 220 && i >= 60 && i < 240) : (i >= 130 && i < 170 && j >= 90 && j < 310))
+          I[i][j] = 220;
+    return I;
+  };
+  ImageMeasurement clicked;
+  clicked.lines = {ImageLine{180, 0}, ImageLine{220, 0}};
+  std::string description;
+  nlohmann::json record;
+  Detector pointed_only(bar(false));
+  EXPECT_NO_THROW(pointed_only.findLimbs(hint, description, record)) << "the near pixel alone takes the bar";
+  hint.last_seen = clicked;
+  hint.gate_deg = 20;
+  Detector across(bar(false));
+  EXPECT_THROW(across.findLimbs(hint, description, record), DetectionFailed);
+  Detector upright(bar(true));
+  const TrackerSeed seed = upright.findLimbs(hint, description, record);
+  ASSERT_EQ(seed.lines.size(), 2u);
+  EXPECT_NEAR(0.5 * (seed.lines[0][0].get_u() + seed.lines[1][0].get_u()), 200, 3) << description;
+}
+
 /// White discs of radius r at the centres, on a dark background (4 × 4 samples a pixel).
 vpImage<unsigned char> discs(const std::vector<std::array<double, 2>> &centres, double r) {
   vpImage<unsigned char> I(240, 320, 40);

@@ -894,6 +894,35 @@ def test_real_sheet_edge_at_half_size_is_found_again_among_faint_edges(primservo
         (np.max(drho[tracked]) * px, np.degrees(np.max(dth[tracked])))
 
 
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_at_low_contrast_is_not_taken_on_an_edge_across_it(primservo_exe, tmp_path):
+    """The sheet edge's frames 0-24 at 0.4 times their contrast about mid-grey (a duller camera:
+    the step falls to ~4 grey levels). Its init points no longer start the tracker, and the next
+    frames detect a line near them: that took another faint edge 17 px from their middle, turned
+    81 deg from the line they draw, and logged it tracked on frames 1-21. An edge near the points
+    may not cross their line by more than 20 deg (RecordedFrames.cpp, clickedLines): every row the
+    log calls tracked is on the sheet's edge (here none is)."""
+    import cv2
+    need_visp_images("mbt")
+    frames = tmp_path / "dull"
+    frames.mkdir()
+    for n in range(25):
+        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
+        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(128 + 0.4 * (grey - 128)), 0, 255).astype(np.uint8))
+    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
+                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(run_dir)
+    assert log.summary["losses"][0]["frame"] == 0, log.summary["losses"]
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", tf.load_task(task).feature_names())
+    drho, dth = C.line_errors_per_row(log, tf.load_task(task).feature_names())
+    tracked = np.asarray(log.col("tracked")) == 1
+    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 2) and np.all(np.degrees(dth[tracked]) < 1), \
+        (np.flatnonzero(tracked), log.summary["detected"])
+
+
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
 
 
