@@ -236,4 +236,30 @@ std::optional<EdgeTemplate::Match> compareWithTemplate(const vpImage<unsigned ch
   return EdgeTemplate::Match{0, 0, 0, 0, std::numeric_limits<double>::infinity()};
 }
 
+std::optional<GreyStep> greyStepAcross(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                       const ImageLine &line, const vpImagePoint &a, const vpImagePoint &b) {
+  constexpr int kStepReach = 3, kMinStepProfiles = 10;
+  const PixelLine across = toPixels(cam, line);
+  const vpImagePoint from = across.foot(a), to = across.foot(b);
+  const int count = static_cast<int>(vpImagePoint::distance(from, to)) + 1;
+  double sum = 0, squares = 0;
+  int used = 0;
+  double samples[2 * kStepReach + 1];
+  for (int i = 0; i < count; ++i) {
+    const double f = count > 1 ? static_cast<double>(i) / (count - 1) : 0.5;
+    vpImagePoint at;
+    at.set_uv(from.get_u() + f * (to.get_u() - from.get_u()), from.get_v() + f * (to.get_v() - from.get_v()));
+    if (!readNormalProfile(I, at, across.c, across.s, kStepReach, kStepReach, BeyondBorder::refuse, samples)) continue;
+    double step = 0;
+    for (int r = 1; r <= kStepReach; ++r) step += samples[kStepReach + r] - samples[kStepReach - r];
+    step /= kStepReach;
+    sum += step, squares += step * step, ++used;
+  }
+  if (used < kMinStepProfiles) return std::nullopt;
+  const double mean = sum / used, variance = std::max(0.0, squares / used - mean * mean);
+  // Profiles a pixel apart are not independent (the texture and a blur span
+  // pixels): the error counts one in three.
+  return GreyStep{mean, std::sqrt(variance / std::max(1, used / 3))};
+}
+
 }  // namespace primservo

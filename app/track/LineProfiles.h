@@ -50,4 +50,18 @@ std::optional<EdgeTemplate::Match> compareWithTemplate(const vpImage<unsigned ch
                                                        const ImageLine &line, const std::vector<vpImagePoint> &sites,
                                                        const EdgeTemplate &edge);
 
+/// The grey step across a line: its mean over the profiles and the mean's
+/// standard error (grey levels).
+struct GreyStep {
+  double mean, error;
+};
+
+/// The grey step across `line` (normalised) between the feet of `a` and `b`
+/// (pixels): one profile a pixel, the mean 1-3 px along the line's normal
+/// (cos θ, sin θ) less the mean 1-3 px against it. What a line with no
+/// learnt template is known by. Nothing when fewer than 10 profiles lie in
+/// the image.
+std::optional<GreyStep> greyStepAcross(const vpImage<unsigned char> &I, const vpCameraParameters &cam,
+                                       const ImageLine &line, const vpImagePoint &a, const vpImagePoint &b);
+
 }  // namespace primservo

@@ -70,6 +70,8 @@ constexpr int kRelearnFrames = 10;
 // line's template is under kMaxMismatch (√(1 − R²)) and its contrast within
 // a factor kMaxGainRatio of the template's.
 constexpr double kMaxMismatch = 0.35, kMaxGainRatio = 2.5;
+// How many standard errors bound a line's grey step (looksLikeAnyStep).
+constexpr double kStepSigmas = 3.0;
 // A tracked line's look is in doubt beyond kDoubtfulMismatch or a contrast off
 // the template's by kDoubtfulGainRatio (its frames on the line: 0.05-0.2, gain
 // 0.9-1.3; castel's roof edge on the bricks above it: 0.25, gain 1.7).
@@ -90,11 +92,11 @@ class LinesTracker : public PrimitiveTracker {
     // variant re-detected with a limb its start then refused learnt that
     // frame's look, and the cylinder, found again three frames later, was
     // refused by it to the end of the re-detection budget.)
-    const auto looks = std::make_tuple(templates_, frames_since_learnt_, learnt_at_);
+    const auto looks = std::make_tuple(templates_, frames_since_learnt_, learnt_at_, steps_, step_at_);
     try {
       startFrom(I, seed);
     } catch (...) {
-      std::tie(templates_, frames_since_learnt_, learnt_at_) = looks;
+      std::tie(templates_, frames_since_learnt_, learnt_at_, steps_, step_at_) = looks;
       throw;
     }
   }
@@ -105,6 +107,8 @@ class LinesTracker : public PrimitiveTracker {
     templates_.assign(count_, std::nullopt);
     frames_since_learnt_.assign(count_, 0);
     learnt_at_.assign(count_, ImageLine{});
+    steps_.assign(count_, std::nullopt);
+    step_at_.assign(count_, ImageLine{});
     blur_.assign(count_, -1.0);
     previous_.clear();
     for (size_t k = 0; k < count_; ++k) {
@@ -125,6 +129,7 @@ class LinesTracker : public PrimitiveTracker {
       measureLine(I, k);
       expected_.reset();
       learnTemplate(I, k);
+      learnStep(I, k);
       followMeasurement(k);
     }
     // The placed limb's sites may find only a short stretch of it: their fit
@@ -249,6 +254,7 @@ class LinesTracker : public PrimitiveTracker {
         }
       }
       learnTemplate(I, k);
+      learnStep(I, k);
       followMeasurement(k);
     }
     judgeConvergence(before);
@@ -306,12 +312,60 @@ class LinesTracker : public PrimitiveTracker {
         const double mismatch = contrast_alike ? fit->mismatch : std::numeric_limits<double>::infinity();
         if (!best || mismatch < *best) best = mismatch;
       }
-      if (!best) continue;  // too little of it in view to say
+      if (!best) {
+        // No template: a line is still known by its step across it.
+        if (!looksLikeAnyStep(I, line, segment)) return false;
+        continue;  // too little of it in view, or too little known, to say
+      }
       judged = true;
       if (*best > kMaxMismatch) return false;
     }
     if (!judged) return std::nullopt;
     return true;
+  }
+
+  /// Whether a candidate `line` over `segment` steps across as one of the
+  /// lines with no template may (LinesTracker::learnStep): a sheet's 10-grey
+  /// edge under noise, too noisy to learn its template from, was re-detected
+  /// on a cube's edge beside it, 25 times stronger, and tracked there. The
+  /// line's step is known to kStepSigmas standard errors: a candidate whose
+  /// step is more than kMaxGainRatio times as large as it may be, or less
+  /// than 1/kMaxGainRatio as small, or of the other sign where the line's is
+  /// sure, or no step at all (noise that Canny strung into a segment), is not
+  /// it. True when no such line knows its step.
+  bool looksLikeAnyStep(const vpImage<unsigned char> &I, const ImageLine &line,
+                        const std::array<vpImagePoint, 2> &segment) const {
+    bool known = false;
+    for (size_t k = 0; k < count_; ++k) {
+      if (templates_[k] || !steps_[k]) continue;
+      ImageLine aligned = line;
+      alignLineToReference(aligned.rho, aligned.theta, step_at_[k].rho, step_at_[k].theta);
+      const auto step = greyStepAcross(I, cam_, aligned, segment[0], segment[1]);
+      if (!step) continue;
+      known = true;
+      const GreyStep &mine = *steps_[k];
+      const double most = std::fabs(mine.mean) + kStepSigmas * mine.error;
+      const double least = std::max(0.0, std::fabs(mine.mean) - kStepSigmas * mine.error);
+      const double size = std::fabs(step->mean);
+      const bool sure_sign = least > 0;
+      if (size <= kStepSigmas * step->error) continue;                  // no step there
+      if (sure_sign && (step->mean > 0) != (mine.mean > 0)) continue;   // the other contrast
+      if (size > kMaxGainRatio * most || size < least / kMaxGainRatio) continue;
+      return true;
+    }
+    return !known;
+  }
+
+  /// Line k's grey step across it, while it has no template (learnTemplate
+  /// failed: too few of its sites refined to an edge).
+  void learnStep(const vpImage<unsigned char> &I, size_t k) {
+    if (templates_[k]) return;
+    vpImagePoint a, b;
+    lines_[k]->getExtremities(a, b);
+    if (const auto step = greyStepAcross(I, cam_, measurement_.lines[k], a, b)) {
+      steps_[k] = step;
+      step_at_[k] = measurement_.lines[k];
+    }
   }
 
   void draw(vpImage<vpRGBa> &I, const vpColor &color) const override {
@@ -757,6 +811,8 @@ class LinesTracker : public PrimitiveTracker {
   std::vector<std::optional<EdgeTemplate>> templates_;
   std::vector<int> frames_since_learnt_;
   std::vector<ImageLine> learnt_at_;  // where each line was when its template was learnt
+  std::vector<std::optional<GreyStep>> steps_;  // each line's grey step across it, while it has no template
+  std::vector<ImageLine> step_at_;             // where it was measured (the step's sign has a side)
   std::vector<double> blur_;          // the blur each line's template match found this frame (-1: none)
   std::vector<ImageLine> visp_lines_;  // ViSP's own lines this frame
   std::vector<ImageLine> previous_;

@@ -923,6 +923,37 @@ def test_real_sheet_edge_at_low_contrast_is_not_taken_on_an_edge_across_it(prims
         (np.flatnonzero(tracked), log.summary["detected"])
 
 
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_under_heavy_noise_is_not_taken_on_the_cube_beside_it(primservo_exe, tmp_path):
+    """The sheet edge's frames 0-14 with Gaussian noise of sigma 15 added (seeded): its 10-grey step
+    is then too noisy for the line to learn its template at the start, and the loss at frame 1 was
+    re-detected in that frame on the cube's base edge 19 px beside it, parallel, many times
+    stronger, and tracked there, logged tracked. A line with no template is known by its grey step
+    across it (LineTracker.cpp, looksLikeAnyStep): a candidate 2.5 times stronger is refused, and
+    no row the log calls tracked is off the sheet's edge by more than the start's 4 px."""
+    import cv2
+    need_visp_images("mbt")
+    rng = np.random.default_rng(7)
+    frames = tmp_path / "noisy"
+    frames.mkdir()
+    for n in range(15):
+        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
+        noisy = np.clip(np.rint(grey + rng.normal(0, 15, grey.shape)), 0, 255).astype(np.uint8)
+        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), noisy)
+    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
+                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(run_dir)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", names)
+    drho, _ = C.line_errors_per_row(log, names)
+    tracked = np.asarray(log.col("tracked")) == 1
+    assert tracked[0], log.summary["losses"]
+    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 4), (np.round(drho * MBT_CAMERA["px"], 1), log.summary["detected"])
+
+
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
 
 
