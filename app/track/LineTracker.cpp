@@ -70,6 +70,9 @@ constexpr int kRelearnFrames = 10;
 // line's template is under kMaxMismatch (√(1 − R²)) and its contrast within
 // a factor kMaxGainRatio of the template's.
 constexpr double kMaxMismatch = 0.35, kMaxGainRatio = 2.5;
+// A started line lies within the first search's range of its seed, and this
+// much more (px): the sites' refinement and the fit move it a little further.
+constexpr double kStartSlackPx = 3.0;
 // How many standard errors bound a line's grey step (looksLikeAnyStep).
 constexpr double kStepSigmas = 3.0;
 // A tracked line's look is in doubt beyond kDoubtfulMismatch or a contrast off
@@ -127,6 +130,19 @@ class LinesTracker : public PrimitiveTracker {
     for (size_t k = 0; k < count_; ++k) {
       expected_ = lineThrough(cam_, seed.lines[k][0], seed.lines[k][1]);
       measureLine(I, k);
+      // The fit lies where the first search could reach from the seed, or
+      // it is not what the seed pointed at: on a defocused frame of mbt/cube
+      // the sheet's faint edge gave ViSP no site, its sites went to the
+      // cube's base edge 12 px off, and the fit through them ran 38 px from
+      // the task's points at one end, and was tracked there.
+      if (!seed.exact) {
+        const double off = lineGap(cam_, *expected_, measurement_.lines[k], {seed.lines[k][0], seed.lines[k][1]});
+        const double reach = me_.getRange() + kStartSlackPx;
+        if (off > reach)
+          throw TrackingLost("line " + std::to_string(k) + ": initialisation failed (the edge found lies " +
+                             std::to_string(static_cast<int>(std::lround(off))) + " px from where it was started, beyond the first search's " +
+                             std::to_string(static_cast<int>(std::lround(reach))) + " px)");
+      }
       expected_.reset();
       learnTemplate(I, k);
       learnStep(I, k);

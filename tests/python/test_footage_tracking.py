@@ -954,6 +954,33 @@ def test_real_sheet_edge_under_heavy_noise_is_not_taken_on_the_cube_beside_it(pr
     assert np.all(drho[tracked] * MBT_CAMERA["px"] < 4), (np.round(drho * MBT_CAMERA["px"], 1), log.summary["detected"])
 
 
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_defocused_does_not_start_on_the_cube_beside_it(primservo_exe, tmp_path):
+    """The sheet edge's first frames defocused (Gaussian blur, sigma 2 px): ViSP's first search from
+    the init points finds no site on the faint edge, its sites go to the cube's base edge 12 px
+    away, and the fit through them ran 38 px from the points at one end; frame 0 was logged tracked
+    24 px off the sheet's edge, and the frames after followed the cube. A started line must lie
+    within the first search's reach of its seed (`tracker.range` + 3 px, LineTracker.cpp): frame 0
+    is a loss that says so."""
+    import cv2
+    need_visp_images("mbt")
+    frames = tmp_path / "defocused"
+    frames.mkdir()
+    for n in range(3):
+        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
+        blurred = cv2.GaussianBlur(grey, (0, 0), 2.0)
+        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(blurred), 0, 255).astype(np.uint8))
+    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
+                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(run_dir)
+    first = log.summary["losses"][0]
+    assert first["frame"] == 0 and "from where it was started" in first["reason"], log.summary["losses"]
+    assert log.col("tracked")[0] == 0
+
+
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
 
 
