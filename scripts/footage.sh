@@ -6,6 +6,8 @@
 #
 #   scripts/footage.sh [build/primservo] [build/tools/bare_me_track]
 #   OUT=out/footage   QUICK=1 (the full-size table and castle-edges only)
+#   (compare_cameras.md: the real sequences as six other cameras record them;
+#   each one's errors in compare_noise8.md, compare_contrast0.4.md, ...)
 set -euo pipefail
 # Paths given relative to the caller's folder, before moving to the checkout.
 absolute() { case "$1" in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac; }
@@ -39,11 +41,15 @@ if [ -z "${QUICK:-}" ]; then
   compare --out "$OUT" --step 3 --variants 8 > /dev/null
   compare --out "$OUT" --resize 0.5 > /dev/null
   compare --out "$OUT" --resize 2 > /dev/null
+  # Other cameras: the real sequences noisier, duller, lifted, compressed, defocused, flickering.
+  compare --out "$OUT" --degrade noise:8 --degrade contrast:0.4 --degrade gamma:0.45 --degrade jpeg:30 \
+    --degrade blur:2 --degrade flicker:0.3 > /dev/null
 fi
 "$HARNESS" castle-edges --out "$OUT/castle_edges" --primservo "$OUT/primservo" > /dev/null
 echo "elapsed: $(( $(date -u +%s) - start )) s" >> "$OUT/machine.txt"
 cat "$OUT/machine.txt"
-for table in compare.md fresh/compare.md compare_step3.md compare_size0.5.md compare_size2.md castle_edges/castle_edges.md; do
+for table in compare.md fresh/compare.md compare_step3.md compare_size0.5.md compare_size2.md compare_cameras.md \
+    castle_edges/castle_edges.md; do
   [ -f "$OUT/$table" ] || continue
   printf '\n## %s\n\n' "$table"
   cat "$OUT/$table"

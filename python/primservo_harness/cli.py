@@ -54,9 +54,35 @@ def _compare(a):
         raise SystemExit("compare-trackers: --resize must be positive")
     if a.resize != 1 and a.variants > 0:
         raise SystemExit("compare-trackers: --resize applies to the real sequences only: not with --variants")
-    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from, a.step, a.resize))
+    degradations = []
+    if a.degrade:
+        from .degraded import parse_degradation
+        from .runner import HarnessError
+        try:
+            degradations = [parse_degradation(d) for d in a.degrade]
+        except HarnessError as e:
+            raise SystemExit(f"compare-trackers: {e}") from None
+        if a.variants > 0 or a.resize != 1:
+            raise SystemExit("compare-trackers: --degrade applies to the real sequences at their own size only: "
+                             "not with --variants or --resize")
+        if len(set(degradations)) != len(degradations):
+            raise SystemExit("compare-trackers: the same --degrade twice")
     Path(a.out).mkdir(parents=True, exist_ok=True)
-    (Path(a.out) / f"compare{output_suffix(a.step, a.resize)}.md").write_text(table + "\n")
+    if len(degradations) > 1:
+        from .compare import format_cameras_markdown
+        tables = {}
+        for d in degradations:
+            tables[d] = compare(a.out, a.primservo, a.bare, 0, a.variants_from, a.step, 1.0, d)
+            (Path(a.out) / f"compare{output_suffix(a.step, 1.0, d)}.md").write_text(format_markdown(tables[d]) + "\n")
+        table = format_cameras_markdown(tables)
+        (Path(a.out) / f"compare_cameras{output_suffix(a.step)}.md").write_text(table + "\n")
+        print(table)
+        print("frames tracked (on another object); each degradation's errors: OUT/compare_KINDVALUE.md")
+        return 0
+    degradation = degradations[0] if degradations else None
+    table = format_markdown(compare(a.out, a.primservo, a.bare, a.variants, a.variants_from, a.step, a.resize,
+                                    degradation))
+    (Path(a.out) / f"compare{output_suffix(a.step, a.resize, degradation)}.md").write_text(table + "\n")
     print(table)
     print("errors: median / max over the tracked frames")
     return 0
@@ -186,6 +212,12 @@ def build_parser():
                    help="the real sequences only, every frame resized by this factor (0.5: half size), the camera "
                         "and init points with it: other image sizes than the recordings' (default 1; the table "
                         "goes to OUT/compare_sizeK.md)")
+    m.add_argument("--degrade", action="append", default=[], metavar="KIND:VALUE",
+                   help="the real sequences only, as another camera records them: noise:SIGMA (grey levels), "
+                        "contrast:FACTOR (about mid-grey), gamma:G, jpeg:QUALITY, blur:SIGMA (defocus, px), "
+                        "flicker:F (each frame's gain in 1 +- F); the geometry and the references unchanged "
+                        "(the table goes to OUT/compare_KINDVALUE.md; given more than once, each, and a table "
+                        "of frames tracked over all of them, OUT/compare_cameras.md)")
     m.set_defaults(func=_compare)
 
     e = sub.add_parser("castle-edges", help="primservo run (defaults) on every edge of Castle-simu's tower, "

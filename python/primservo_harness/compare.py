@@ -320,22 +320,45 @@ def resized_real(out_dir, scale):
     return seqs
 
 
-def output_suffix(step=1, scale=1.0):
-    """What a run folder's and a table's name carry for a step and a size: '', '_step3', '_size0.5'."""
-    return (f"_size{scale:g}" if scale != 1 else "") + (f"_step{step}" if step != 1 else "")
+def degraded_real(out_dir, degradation):
+    """The real sequences present, every frame degraded (degraded.py) into
+    out_dir/<degradation>/, the task and the reference unchanged."""
+    from .degraded import degrade_sequence
+    seqs = []
+    for s in sequences(out_dir, generate_missing=False):
+        if not s.name.startswith("real-"):
+            continue
+        images = degrade_sequence(s.images, degradation, Path(out_dir) / degradation.suffix / s.name)
+        seqs.append(Sequence(f"{s.name} ({degradation.label})", s.task, images, s.ground_truth, s.frames, s.step, s.last))
+    return seqs
 
 
-def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, step=1, scale=1.0):
+def output_suffix(step=1, scale=1.0, degradation=None):
+    """What a run folder's and a table's name carry for a step, a size and a degradation:
+    '', '_step3', '_size0.5', '_noise8'."""
+    return ((f"_size{scale:g}" if scale != 1 else "") + (f"_{degradation.suffix}" if degradation else "") +
+            (f"_step{step}" if step != 1 else ""))
+
+
+def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, step=1, scale=1.0, degradation=None):
     """Rows of the comparison on every available sequence, then (variants > 0) one row per
     primitive and tracker over its hand-held variants (numbers first_variant … on: others
     than those a change was tuned on); every step-th frame read. With `scale` other than 1,
-    only the real sequences, every frame resized by it (resized_real), and no variants."""
+    only the real sequences, every frame resized by it (resized_real), and no variants; with a
+    `degradation` (degraded.Degradation), only the real sequences as that camera records them."""
     exe, bare = find_primservo(primservo), find_bare(bare)
     if scale != 1 and variants > 0:
         raise HarnessError("--resize applies to the real sequences only: not with --variants")
+    if degradation is not None and (variants > 0 or scale != 1):
+        raise HarnessError("--degrade applies to the real sequences at their own size only: not with --variants "
+                           "or --resize")
     rows = []
-    runs = Path(out_dir) / f"runs{output_suffix(step, scale)}"
-    for seq in every(sequences(out_dir) if scale == 1 else resized_real(out_dir, scale), step):
+    runs = Path(out_dir) / f"runs{output_suffix(step, scale, degradation)}"
+    if degradation is not None:
+        chosen = degraded_real(out_dir, degradation)
+    else:
+        chosen = sequences(out_dir) if scale == 1 else resized_real(out_dir, scale)
+    for seq in every(chosen, step):
         rows.append(primservo_row(seq, exe, runs / seq.name))
         rows.append(bare_row(seq, bare))
     if variants > 0:
@@ -350,6 +373,24 @@ def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, ste
             rows.append(_row(label, "primservo (defaults)", Errors.concatenate(ours)))
             rows.append(_row(label, "bare ViSP (tutorial)", Errors.concatenate(theirs)))
     return rows
+
+
+def format_cameras_markdown(tables):
+    """One table over several degradations ({Degradation: rows of compare()}): a row per real
+    sequence and tracker, a column per degradation, each cell the frames tracked (and how many
+    of them were on another object, when any)."""
+    names = list(tables)
+    out = ["| sequence | tracker | " + " | ".join(d.label for d in names) + " |",
+           "| --- | --- | " + " | ".join("---" for _ in names) + " |"]
+    first = tables[names[0]]
+    for i, r in enumerate(first):
+        sequence = r.sequence.rsplit(" (", 1)[0]  # without the degradation's label
+        cells = []
+        for d in names:
+            row = tables[d][i]
+            cells.append(f"{row.tracked}/{row.frames}" + (f", {row.wrong} on another object" if row.wrong else ""))
+        out.append(f"| {sequence} | {r.tracker} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
 
 
 def _pair(stat, digits=2):

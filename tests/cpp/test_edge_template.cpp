@@ -183,3 +183,43 @@ TEST(LineProfiles, NothingIsLearntOrMatchedFromTooFewSitesOrWhereTheProfilesLeav
 
 }  // namespace
 }  // namespace primservo
+
+namespace primservo {
+namespace {
+
+TEST(LineProfiles, AGreyStepAcrossALineHasItsSignItsSizeAndAnErrorThatFollowsTheNoise) {
+  // A vertical step at u = 100: 80 grey on the left, 120 on the right; the
+  // line u = 100 (θ = 0, its normal pointing to +u) over rows 20-180.
+  const vpCameraParameters cam(1, 1, 0, 0);  // normalised coordinates are pixels
+  auto image = [](double sigma, unsigned seed) {
+    vpImage<unsigned char> I(200, 200);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0, sigma);
+    for (unsigned i = 0; i < 200; ++i)
+      for (unsigned j = 0; j < 200; ++j)
+        I[i][j] = static_cast<unsigned char>(std::clamp(std::lround((j < 100 ? 80 : 120) + noise(rng)), 0L, 255L));
+    return I;
+  };
+  vpImagePoint top, bottom;
+  top.set_uv(100, 20);
+  bottom.set_uv(100, 180);
+  const auto clean = greyStepAcross(image(0, 1), cam, ImageLine{99.5, 0}, top, bottom);
+  ASSERT_TRUE(clean);
+  EXPECT_NEAR(clean->mean, 40, 1e-9);  // every sample 1-3 px beyond the step on its side
+  EXPECT_NEAR(clean->error, 0, 1e-9);
+  const auto turned = greyStepAcross(image(0, 1), cam, ImageLine{-99.5, M_PI}, top, bottom);
+  EXPECT_NEAR(turned->mean, -40, 1e-9);  // the other normal: the other sign
+  const auto noisy = greyStepAcross(image(15, 2), cam, ImageLine{99.5, 0}, top, bottom);
+  ASSERT_TRUE(noisy);
+  // 161 profiles; a profile's step has σ = 15 √(2/3) ≈ 12.2; the error counts one profile in three.
+  EXPECT_NEAR(noisy->mean, 40, 3 * noisy->error);
+  EXPECT_NEAR(noisy->error, 15 * std::sqrt(2.0 / 3) / std::sqrt(161 / 3), 0.3);
+  // A segment whose profiles leave the image: nothing.
+  vpImagePoint outside_a, outside_b;
+  outside_a.set_uv(199, 20);
+  outside_b.set_uv(199, 180);
+  EXPECT_FALSE(greyStepAcross(image(0, 1), cam, ImageLine{199, 0}, outside_a, outside_b));
+}
+
+}  // namespace
+}  // namespace primservo

@@ -144,7 +144,13 @@ def test_variant_rows_count_every_frame_of_runs_that_stopped_early(tmp_path, mon
                                            (["--variants", "-1"], "--variants must be 0 or more"),
                                            (["--variants-from", "0"], "--variants-from must be 1 or more"),
                                            (["--resize", "0"], "--resize must be positive"),
-                                           (["--resize", "0.5", "--variants", "2"], "not with --variants")])
+                                           (["--resize", "0.5", "--variants", "2"], "not with --variants"),
+                                           (["--degrade", "noise"], "expected KIND:VALUE"),
+                                           (["--degrade", "sepia:3"], "expected KIND:VALUE"),
+                                           (["--degrade", "noise:loud"], "is not a number"),
+                                           (["--degrade", "jpeg:0"], "must lie in [1, 100]"),
+                                           (["--degrade", "noise:8", "--variants", "2"], "not with --variants"),
+                                           (["--degrade", "noise:8", "--resize", "0.5"], "or --resize")])
 def test_compare_trackers_refuses_bad_counts_before_running_anything(tmp_path, args, message):
     from primservo_harness.cli import main
     with pytest.raises(SystemExit) as stop:
