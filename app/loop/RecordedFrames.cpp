@@ -75,6 +75,9 @@ constexpr double kLostImageSpeedPx = 25, kLostImageTurnDeg = 3;
 // from the line they draw: clicks a few pixels off at both ends of a short
 // line turn it by up to ~10°; another edge near them crosses it.
 constexpr double kClickedLineTurnDeg = 20;
+// A line detected near a line's init points passes within the first search's
+// reach (tracker.range) and this much more of one of them, at least.
+constexpr double kClickReachSlackPx = 3;
 
 /// The lines a line's or cylinder's init points draw (pairs of points, in
 /// order), normalised; nothing for pairs of one point.
@@ -125,6 +128,14 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
           // 17 px from the points' middle).
           hint.last_seen = clickedLines(task.camera.pinhole(), init->points);
           hint.gate_deg = kClickedLineTurnDeg;
+          // And it passes near one of them at least (a line's points; not a
+          // cylinder's, whose limbs are judged by the angle alone): on
+          // defocused frames of mbt/cube the sheet's faint edge was not
+          // found, but the cube's base edge 19-24 px from both points was.
+          if (type == "line") {
+            for (const auto &q : init->points) hint.clicked.push_back(pixel(q));
+            hint.clicked_reach_px = task.tracker.range + kClickReachSlackPx;
+          }
         } else {
           for (const auto &q : init->points) hint.near.push_back(pixel(q));
         }

@@ -109,6 +109,11 @@ double lineCost(const DetectedLine &l, const DetectionHint &hint, const Detected
   const double um = 0.5 * (l.a.get_u() + l.b.get_u()), vm = 0.5 * (l.a.get_v() + l.b.get_v());
   if (!inRoi(hint, um, vm)) return INFINITY;
   if (turnedPast(l, lastSeenLine(hint, 0, 1), hint.gate_deg)) return INFINITY;
+  if (!hint.clicked.empty() &&
+      std::none_of(hint.clicked.begin(), hint.clicked.end(), [&](const vpImagePoint &p) {
+        return distanceToLine(l, p.get_u(), p.get_v()) <= hint.clicked_reach_px;
+      }))
+    return INFINITY;
   double cost = 0;
   if (predicted) {
     const double gap = lineGap(l, *predicted);

@@ -77,6 +77,12 @@ struct DetectionHint {
   /// line(s) they draw, which a detected edge may not cross either.
   std::optional<ImageMeasurement> last_seen;
   double gate_deg = 180;
+  /// At a start from a line's init points that did not start the tracker:
+  /// the points, one of which at least a detected line passes within
+  /// clicked_reach_px of (the first search's reach: a user's points lie on
+  /// the edge, one of them at least within it).
+  std::vector<vpImagePoint> clicked;
+  double clicked_reach_px = 0;
   /// Refuse when more than one distinct candidate passes: a gate grown
   /// around where an object with no learnt look was last seen cannot tell
   /// which of several alike it is (mire-2's dots), but one alone is it.

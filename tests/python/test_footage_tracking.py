@@ -981,6 +981,34 @@ def test_real_sheet_edge_defocused_does_not_start_on_the_cube_beside_it(primserv
     assert log.col("tracked")[0] == 0
 
 
+@pytest.mark.issue8_tracker
+def test_real_sheet_edge_blurred_across_is_not_detected_on_the_cube_near_its_points(primservo_exe, tmp_path):
+    """The sheet edge's frames 0-2 blurred over 7 px down the image (motion blur across the
+    edge): its start from the init points finds nothing (frame 0, a loss), and frame 1 looks for
+    the line near the points, among faint edges too: the cube's base edge, parallel to them and
+    19-24 px from both, was taken and tracked. A line detected near a line's init points must pass
+    within the first search's reach (`tracker.range` + 3 px) of one of them (RecordedFrames.cpp):
+    no row is tracked off the sheet's edge."""
+    import cv2
+    need_visp_images("mbt")
+    frames = tmp_path / "blurred"
+    frames.mkdir()
+    for n in range(3):
+        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
+        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(cv2.blur(grey, (1, 7))), 0, 255).astype(np.uint8))
+    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
+                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(run_dir)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", names)
+    drho, _ = C.line_errors_per_row(log, names)
+    tracked = np.asarray(log.col("tracked")) == 1
+    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 2), (np.round(drho * MBT_CAMERA["px"], 1), log.summary["detected"])
+
+
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
 
 
