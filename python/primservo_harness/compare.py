@@ -377,8 +377,9 @@ def compare(out_dir, primservo=None, bare=None, variants=0, first_variant=1, ste
 
 def format_cameras_markdown(tables):
     """One table over several degradations ({Degradation: rows of compare()}): a row per real
-    sequence and tracker, a column per degradation, each cell the frames tracked (and how many
-    of them were on another object, when any)."""
+    sequence and tracker, a column per degradation, each cell the frames tracked, the worst
+    tracked frame's error (line Δρ or ellipse centre, px) and how many were on another object,
+    when any."""
     names = list(tables)
     out = ["| sequence | tracker | " + " | ".join(d.label for d in names) + " |",
            "| --- | --- | " + " | ".join("---" for _ in names) + " |"]
@@ -388,7 +389,9 @@ def format_cameras_markdown(tables):
         cells = []
         for d in names:
             row = tables[d][i]
-            cells.append(f"{row.tracked}/{row.frames}" + (f", {row.wrong} on another object" if row.wrong else ""))
+            worst = np.nanmax([row.line_px[1], row.centre_px[1]]) if row.tracked else np.nan
+            cells.append(f"{row.tracked}/{row.frames}" + (f", ≤ {worst:.2f} px" if np.isfinite(worst) else "") +
+                         (f", {row.wrong} on another object" if row.wrong else ""))
         out.append(f"| {sequence} | {r.tracker} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 

@@ -88,3 +88,17 @@ def test_a_sequence_is_degraded_once(tmp_path):
     assert cv2.imread(pattern % 0, cv2.IMREAD_GRAYSCALE)[0, 0] == round(127.5 + 0.5 * (60 - 127.5))
     with pytest.raises(HarnessError, match="no frames"):
         D.degrade_sequence(tmp_path / "none%04d.pgm", D.Degradation("noise", 5), out)
+
+
+def test_the_cameras_table_gives_frames_tracked_the_worst_error_and_wrong_rows():
+    from primservo_harness import compare as C
+    noise, dull = D.Degradation("noise", 8), D.Degradation("contrast", 0.4)
+    line = C.Row("real-line (noise 8)", "primservo (defaults)", 30, 33, (0.1, 0.52), (0.1, 0.3), (np.nan, np.nan), 2, 2)
+    dot = C.Row("real-dot (noise 8)", "primservo (defaults)", 501, 501, (np.nan, np.nan), (np.nan, np.nan), (0.1, 0.7))
+    lost = C.Row("real-line (contrast 0.4)", "primservo (defaults)", 0, 33)
+    dot_dull = C.Row("real-dot (contrast 0.4)", "primservo (defaults)", 500, 501, (np.nan, np.nan), (np.nan, np.nan),
+                     (0.1, 1.25))
+    table = C.format_cameras_markdown({noise: [line, dot], dull: [lost, dot_dull]}).splitlines()
+    assert table[0] == "| sequence | tracker | noise 8 | contrast 0.4 |"
+    assert table[2] == "| real-line | primservo (defaults) | 30/33, ≤ 0.52 px, 2 on another object | 0/33 |"
+    assert table[3] == "| real-dot | primservo (defaults) | 501/501, ≤ 0.70 px | 500/501, ≤ 1.25 px |"
