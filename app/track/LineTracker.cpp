@@ -130,13 +130,17 @@ class LinesTracker : public PrimitiveTracker {
     for (size_t k = 0; k < count_; ++k) {
       expected_ = lineThrough(cam_, seed.lines[k][0], seed.lines[k][1]);
       measureLine(I, k);
-      // The fit lies where the first search could reach from the seed, or
-      // it is not what the seed pointed at: on a defocused frame of mbt/cube
-      // the sheet's faint edge gave ViSP no site, its sites went to the
-      // cube's base edge 12 px off, and the fit through them ran 38 px from
-      // the task's points at one end, and was tracked there.
+      // The fit passes within the first search's reach of the seed's middle,
+      // or it is not what the seed pointed at: on a defocused frame of
+      // mbt/cube the sheet's faint edge gave ViSP no site, its sites went to
+      // the cube's base edge, and the fit through them ran 19-38 px from the
+      // task's points, and was tracked there. (A seed turned about its edge
+      // crosses it near its middle: its ends may be far from it.)
       if (!seed.exact) {
-        const double off = lineGap(cam_, *expected_, measurement_.lines[k], {seed.lines[k][0], seed.lines[k][1]});
+        vpImagePoint middle;
+        middle.set_uv(0.5 * (seed.lines[k][0].get_u() + seed.lines[k][1].get_u()),
+                      0.5 * (seed.lines[k][0].get_v() + seed.lines[k][1].get_v()));
+        const double off = pixelDistance(cam_, measurement_.lines[k], middle);
         const double reach = me_.getRange() + kStartSlackPx;
         if (off > reach)
           throw TrackingLost("line " + std::to_string(k) + ": initialisation failed (the edge found lies " +

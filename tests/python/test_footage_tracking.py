@@ -959,9 +959,9 @@ def test_real_sheet_edge_defocused_does_not_start_on_the_cube_beside_it(primserv
     """The sheet edge's first frames defocused (Gaussian blur, sigma 2 px): ViSP's first search from
     the init points finds no site on the faint edge, its sites go to the cube's base edge 12 px
     away, and the fit through them ran 38 px from the points at one end; frame 0 was logged tracked
-    24 px off the sheet's edge, and the frames after followed the cube. A started line must lie
-    within the first search's reach of its seed (`tracker.range` + 3 px, LineTracker.cpp): frame 0
-    is a loss that says so."""
+    24 px off the sheet's edge, and the frames after followed the cube. A started line must pass
+    within the first search's reach of its seed's middle (`tracker.range` + 3 px, LineTracker.cpp):
+    frame 0 is a loss that says so."""
     import cv2
     need_visp_images("mbt")
     frames = tmp_path / "defocused"
