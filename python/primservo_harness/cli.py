@@ -215,6 +215,7 @@ def build_parser():
     m.add_argument("--degrade", action="append", default=[], metavar="KIND:VALUE",
                    help="the real sequences only, as another camera records them: noise:SIGMA (grey levels), "
                         "contrast:FACTOR (about mid-grey), gamma:G, jpeg:QUALITY, blur:SIGMA (defocus, px), "
+                        "hblur:L / vblur:L (motion blur, a box of L px along the rows / columns), "
                         "flicker:F (each frame's gain in 1 +- F); the geometry and the references unchanged "
                         "(the table goes to OUT/compare_KINDVALUE.md; given more than once, each, and a table "
                         "of frames tracked over all of them, OUT/compare_cameras.md)")

@@ -11,6 +11,8 @@ contrast  grey levels scaled by this factor about mid-grey (0.4: a duller camera
 gamma     a response curve 255 (g / 255) ^ γ (0.45: shadows lifted, 2.2: darkened)
 jpeg      JPEG compression at this quality (1-100)
 blur      defocus: a Gaussian blur of this σ (pixels)
+hblur     motion blur along the rows: a box of this many pixels (a camera panning)
+vblur     motion blur down the columns: a box of this many pixels (a camera tilting)
 flicker   every frame's gain drawn in [1 − F, 1 + F] (an auto-exposure that hunts)
 ========  =====================================================================
 
@@ -33,7 +35,8 @@ SEED = 2026
 # kind: (the least and the largest value accepted, what the value is)
 KINDS = {"noise": (0.0, 100.0, "σ in grey levels"), "contrast": (0.01, 10.0, "a factor about mid-grey"),
          "gamma": (0.05, 20.0, "the exponent"), "jpeg": (1.0, 100.0, "the quality"),
-         "blur": (0.0, 50.0, "σ in pixels"), "flicker": (0.0, 0.99, "the gain's spread")}
+         "blur": (0.0, 50.0, "σ in pixels"), "hblur": (1.0, 99.0, "the box's length in pixels"),
+         "vblur": (1.0, 99.0, "the box's length in pixels"), "flicker": (0.0, 0.99, "the gain's spread")}
 
 
 @dataclass(frozen=True)
@@ -64,8 +67,8 @@ def parse_degradation(text):
     low, high, meaning = KINDS[kind]
     if not (low <= number <= high):
         raise HarnessError(f"--degrade {text!r}: {kind}'s value ({meaning}) must lie in [{low:g}, {high:g}]")
-    if kind == "jpeg" and number != int(number):
-        raise HarnessError(f"--degrade {text!r}: the JPEG quality is a whole number")
+    if kind in ("jpeg", "hblur", "vblur") and number != int(number):
+        raise HarnessError(f"--degrade {text!r}: {kind}'s value ({meaning}) is a whole number")
     return Degradation(kind, number)
 
 
@@ -85,6 +88,9 @@ def degrade_image(image, degradation, frame):
     elif kind == "blur":
         if value > 0:
             grey = cv2.GaussianBlur(grey, (0, 0), value)
+    elif kind in ("hblur", "vblur"):
+        length = int(value)
+        grey = cv2.blur(grey, (length, 1) if kind == "hblur" else (1, length))
     elif kind == "flicker":
         grey = grey * rng.uniform(1.0 - value, 1.0 + value)
     elif kind == "jpeg":

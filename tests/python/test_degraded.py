@@ -28,6 +28,8 @@ def test_parse_reads_kind_and_value():
     assert (d.label, d.suffix) == ("contrast 0.4", "contrast0.4")
     with pytest.raises(HarnessError, match="whole number"):
         D.parse_degradation("jpeg:30.5")
+    with pytest.raises(HarnessError, match="whole number"):
+        D.parse_degradation("hblur:7.5")
     with pytest.raises(HarnessError, match=r"\[0, 0.99\]"):
         D.parse_degradation("flicker:1.5")
 
@@ -102,3 +104,19 @@ def test_the_cameras_table_gives_frames_tracked_the_worst_error_and_wrong_rows()
     assert table[0] == "| sequence | tracker | noise 8 | contrast 0.4 |"
     assert table[2] == "| real-line | primservo (defaults) | 30/33, ≤ 0.52 px, 2 on another object | 0/33 |"
     assert table[3] == "| real-dot | primservo (defaults) | 501/501, ≤ 0.70 px | 500/501, ≤ 1.25 px |"
+
+
+@pytest.mark.parametrize("kind", ["hblur", "vblur"])
+def test_motion_blur_spreads_an_edge_across_its_direction_only(kind):
+    """A box of 7 px along the rows spreads a vertical step over 7 columns and leaves a
+    horizontal one sharp; down the columns, the other way round. The step stays where it was."""
+    vertical = step_image()             # the step between columns 39 and 40
+    horizontal = step_image().T.copy()  # the step between rows 39 and 40
+    d = D.Degradation(kind, 7)
+    across, along = (vertical, horizontal) if kind == "hblur" else (horizontal, vertical)
+    spread = D.degrade_image(across, d, 0).astype(float)
+    kept = D.degrade_image(along, d, 0).astype(float)
+    profile = spread[30] if kind == "hblur" else spread[:, 30]
+    assert crossing(profile, 120) == pytest.approx(39.5, abs=0.25)
+    assert profile[37] == pytest.approx(60 + 120 * 1 / 7, abs=1) and profile[42] == pytest.approx(60 + 120 * 6 / 7, abs=1)
+    assert np.array_equal(kept, along)
