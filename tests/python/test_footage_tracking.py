@@ -894,6 +894,29 @@ def test_real_sheet_edge_at_half_size_is_found_again_among_faint_edges(primservo
         (np.max(drho[tracked]) * px, np.degrees(np.max(dth[tracked])))
 
 
+def run_sheet_edge_on_frames(primservo_exe, tmp_path, count, transform):
+    """real_sheet_edge.yaml from its init points on mbt/cube's frames 0 to count - 1, each passed
+    through transform(grey as float, frame number) first: the run's log, each row's Δρ (px) and
+    Δθ (°) from the sheet's reference, and whether it was tracked."""
+    import cv2
+    need_visp_images("mbt")
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    for n in range(count):
+        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
+        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(transform(grey, n)), 0, 255).astype(np.uint8))
+    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
+    run_dir = tmp_path / "run"
+    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
+                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr
+    log = L.read_run(run_dir)
+    names = tf.load_task(task).feature_names()
+    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", names)
+    drho, dth = C.line_errors_per_row(log, names)
+    return log, drho * MBT_CAMERA["px"], np.degrees(dth), np.asarray(log.col("tracked")) == 1
+
+
 @pytest.mark.issue8_tracker
 def test_real_sheet_edge_at_low_contrast_is_not_taken_on_an_edge_across_it(primservo_exe, tmp_path):
     """The sheet edge's frames 0-24 at 0.4 times their contrast about mid-grey (a duller camera:
@@ -902,25 +925,10 @@ def test_real_sheet_edge_at_low_contrast_is_not_taken_on_an_edge_across_it(prims
     81 deg from the line they draw, and logged it tracked on frames 1-21. An edge near the points
     may not cross their line by more than 20 deg (RecordedFrames.cpp, clickedLines): every row the
     log calls tracked is on the sheet's edge (here none is)."""
-    import cv2
-    need_visp_images("mbt")
-    frames = tmp_path / "dull"
-    frames.mkdir()
-    for n in range(25):
-        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
-        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(128 + 0.4 * (grey - 128)), 0, 255).astype(np.uint8))
-    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
-    run_dir = tmp_path / "run"
-    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
-                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
-    assert proc.returncode in (0, 3), proc.stderr
-    log = L.read_run(run_dir)
+    log, drho_px, dth_deg, tracked = run_sheet_edge_on_frames(primservo_exe, tmp_path, 25,
+                                                              lambda grey, n: 128 + 0.4 * (grey - 128))
     assert log.summary["losses"][0]["frame"] == 0, log.summary["losses"]
-    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", tf.load_task(task).feature_names())
-    drho, dth = C.line_errors_per_row(log, tf.load_task(task).feature_names())
-    tracked = np.asarray(log.col("tracked")) == 1
-    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 2) and np.all(np.degrees(dth[tracked]) < 1), \
-        (np.flatnonzero(tracked), log.summary["detected"])
+    assert np.all(drho_px[tracked] < 2) and np.all(dth_deg[tracked] < 1), (np.flatnonzero(tracked), log.summary["detected"])
 
 
 @pytest.mark.issue8_tracker
@@ -931,27 +939,11 @@ def test_real_sheet_edge_under_heavy_noise_is_not_taken_on_the_cube_beside_it(pr
     stronger, and tracked there, logged tracked. A line with no template is known by its grey step
     across it (LineTracker.cpp, looksLikeAnyStep): a candidate 2.5 times stronger is refused, and
     no row the log calls tracked is off the sheet's edge by more than the start's 4 px."""
-    import cv2
-    need_visp_images("mbt")
     rng = np.random.default_rng(7)
-    frames = tmp_path / "noisy"
-    frames.mkdir()
-    for n in range(15):
-        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
-        noisy = np.clip(np.rint(grey + rng.normal(0, 15, grey.shape)), 0, 255).astype(np.uint8)
-        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), noisy)
-    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
-    run_dir = tmp_path / "run"
-    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
-                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
-    assert proc.returncode in (0, 3), proc.stderr
-    log = L.read_run(run_dir)
-    names = tf.load_task(task).feature_names()
-    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", names)
-    drho, _ = C.line_errors_per_row(log, names)
-    tracked = np.asarray(log.col("tracked")) == 1
+    log, drho_px, _, tracked = run_sheet_edge_on_frames(primservo_exe, tmp_path, 15,
+                                                        lambda grey, n: grey + rng.normal(0, 15, grey.shape))
     assert tracked[0], log.summary["losses"]
-    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 4), (np.round(drho * MBT_CAMERA["px"], 1), log.summary["detected"])
+    assert np.all(drho_px[tracked] < 4), (np.round(drho_px, 1), log.summary["detected"])
 
 
 @pytest.mark.issue8_tracker
@@ -963,22 +955,11 @@ def test_real_sheet_edge_defocused_does_not_start_on_the_cube_beside_it(primserv
     within the first search's reach of its seed's middle (`tracker.range` + 3 px, LineTracker.cpp):
     frame 0 is a loss that says so."""
     import cv2
-    need_visp_images("mbt")
-    frames = tmp_path / "defocused"
-    frames.mkdir()
-    for n in range(3):
-        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
-        blurred = cv2.GaussianBlur(grey, (0, 0), 2.0)
-        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(blurred), 0, 255).astype(np.uint8))
-    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
-    run_dir = tmp_path / "run"
-    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
-                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
-    assert proc.returncode in (0, 3), proc.stderr
-    log = L.read_run(run_dir)
+    log, _, _, tracked = run_sheet_edge_on_frames(primservo_exe, tmp_path, 3,
+                                                  lambda grey, n: cv2.GaussianBlur(grey, (0, 0), 2.0))
     first = log.summary["losses"][0]
     assert first["frame"] == 0 and "from where it was started" in first["reason"], log.summary["losses"]
-    assert log.col("tracked")[0] == 0
+    assert not tracked[0]
 
 
 @pytest.mark.issue8_tracker
@@ -990,23 +971,9 @@ def test_real_sheet_edge_blurred_across_is_not_detected_on_the_cube_near_its_poi
     within the first search's reach (`tracker.range` + 3 px) of one of them (RecordedFrames.cpp):
     no row is tracked off the sheet's edge."""
     import cv2
-    need_visp_images("mbt")
-    frames = tmp_path / "blurred"
-    frames.mkdir()
-    for n in range(3):
-        grey = cv2.imread(str(images("cylinder")) % n, cv2.IMREAD_GRAYSCALE).astype(float)
-        cv2.imwrite(str(frames / f"image{n:04d}.pgm"), np.clip(np.rint(cv2.blur(grey, (1, 7))), 0, 255).astype(np.uint8))
-    task = REPO / "data" / "tasks" / "real_sheet_edge.yaml"
-    run_dir = tmp_path / "run"
-    proc = subprocess.run([str(primservo_exe), "run", str(task), "--images", str(frames / "image%04d.pgm"), "--first",
-                           "0", "--out", str(run_dir), "-q"], capture_output=True, text=True)
-    assert proc.returncode in (0, 3), proc.stderr
-    log = L.read_run(run_dir)
-    names = tf.load_task(task).feature_names()
-    C.with_ground_truth(log, REPO / "data" / "reference" / "real_sheet_edge.csv", names)
-    drho, _ = C.line_errors_per_row(log, names)
-    tracked = np.asarray(log.col("tracked")) == 1
-    assert np.all(drho[tracked] * MBT_CAMERA["px"] < 2), (np.round(drho * MBT_CAMERA["px"], 1), log.summary["detected"])
+    log, drho_px, _, tracked = run_sheet_edge_on_frames(primservo_exe, tmp_path, 3,
+                                                        lambda grey, n: cv2.blur(grey, (1, 7)))
+    assert np.all(drho_px[tracked] < 2), (np.round(drho_px, 1), log.summary["detected"])
 
 
 MBT_CAMERA = {"px": 547.7367575, "py": 542.0744058, "u0": 338.7036994, "v0": 234.5083345, "width": 640, "height": 480}
