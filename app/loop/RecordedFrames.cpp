@@ -71,6 +71,20 @@ enum class LostReference { predicted, last_seen };
 // may turn in the image (an edge of a box the camera orbits turns 1-2° a
 // frame on ViSP-images/mbt/cube).
 constexpr double kLostImageSpeedPx = 25, kLostImageTurnDeg = 3;
+// A lost ellipse with no look: its gate grows kLostSpeedFactor times the image
+// speed it had, plus kLostSpeedFloorPx, a frame (at most kLostImageSpeedPx).
+constexpr double kLostSpeedFactor = 1.5, kLostSpeedFloorPx = 3;
+
+/// The image speed (pixels a frame) of a lost ellipse's centre before the
+/// loss: its prediction's distance from where it was last tracked, over the
+/// frames the prediction went on.
+double lostEllipseSpeedPx(const ServoSession &session, size_t p, int lost_frames, double px) {
+  const auto predicted = session.predicted(p);
+  const auto &last = session.lastTracked(p);
+  if (!predicted || !predicted->ellipse || !last.ellipse) return kLostImageSpeedPx;
+  return std::hypot(predicted->ellipse->xc - last.ellipse->xc, predicted->ellipse->yc - last.ellipse->yc) *
+         px / (lost_frames + 1);
+}
 // How far (degrees) an edge detected near the task's init points may turn
 // from the line they draw: clicks a few pixels off at both ends of a short
 // line turn it by up to ~10°; another edge near them crosses it.
@@ -192,7 +206,13 @@ DetectionHint hintFor(const Task &task, size_t p, const ServoSession &session, c
         // below, further (a hand-held sphere lost as the camera turned was
         // 40-75 px from where it was last seen 1-3 frames later), and only
         // one ellipse alike inside it is taken.
-        hint.gate_px = std::min(task.tracker.max_jump_px + kLostImageSpeedPx * lost_frames, 4 * task.tracker.redetect_gate_px);
+        // It grows with the speed the ellipse had before the loss: mire-2's
+        // dot, nearly still but lost for 7 frames under a 9 px motion blur,
+        // was taken on another dot 66 px away (the only one the blurred frame
+        // let the detector find).
+        const double growth = std::clamp(kLostSpeedFactor * lostEllipseSpeedPx(session, p, lost_frames, hint.cam.get_px()) + kLostSpeedFloorPx,
+                                         kLostSpeedFloorPx, kLostImageSpeedPx);
+        hint.gate_px = std::min(task.tracker.max_jump_px + growth * lost_frames, 4 * task.tracker.redetect_gate_px);
         hint.unique = true;
       }
       if (session.knowsAppearance(p)) {

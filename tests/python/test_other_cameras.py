@@ -41,3 +41,17 @@ def test_real_sequences_from_another_camera(primservo_exe, tmp_path, spec):
             assert row.tracked == row.frames, table
         worst = max(v for v in (row.line_px[1], row.centre_px[1]) if v == v) if row.tracked else 0
         assert worst <= WORST_PX[spec].get(name, WORST_PX[spec]["default"]), table
+
+
+@pytest.mark.issue8_tracker
+def test_real_dot_under_motion_blur_is_not_found_again_on_another_dot(primservo_exe, tmp_path):
+    """mire-2's dot under a 9 px motion blur down the image (`--degrade vblur:9`): lost and found
+    again many times, and after 7 lost frames taken on another dot 66 px away, the only one the
+    blurred frame let the detector find, whose rows were then on another object (115 of 501). A
+    lost ellipse with no look has its gate grow with the speed it had (RecordedFrames.cpp,
+    lostEllipseSpeedPx): the nearly still dot's gate grows a few pixels a lost frame, not 25."""
+    if not C.VISP_IMAGES.is_dir():
+        pytest.skip(f"{C.VISP_IMAGES} is missing: install Debian's visp-images-data (scripts/setup.sh does)")
+    seq = next(s for s in C.degraded_real(tmp_path, parse_degradation("vblur:9")) if s.name.startswith("real-dot "))
+    row = C.primservo_row(seq, primservo_exe, tmp_path / "run")
+    assert row.wrong == 0 and row.tracked >= 300, C.format_markdown([row])
